@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.20)
+project(fusegraph VERSION 0.1.0 LANGUAGES CXX)
+
+option(FUSEGRAPH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FUSEGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FUSEGRAPH_BUILD_CALIBRATION "Build the Ceres calibration library and subcommand" ON)
+option(FUSEGRAPH_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+# The build tree mirrors the install layout, so the loader's "next to libfusegraph" rule finds
+# the plugins in both (framework/src/plugin_search.cc).
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(FUSEGRAPH_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/fusegraph/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Project code: warnings are errors. (Applied per target so that third-party code is unaffected.)
+set(FUSEGRAPH_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(FUSEGRAPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/FusegraphPlugin.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+if(FUSEGRAPH_BUILD_CALIBRATION)
+  add_subdirectory(calibration)
+endif()
+add_subdirectory(framework/cli)
+
+if(FUSEGRAPH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FUSEGRAPH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Package config: find_package(fusegraph) + target_link_libraries(x fusegraph::framework).
+include(CMakePackageConfigHelpers)
+install(EXPORT fusegraphTargets NAMESPACE fusegraph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fusegraph)
+configure_package_config_file(cmake/fusegraphConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/fusegraphConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fusegraph)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fusegraphConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fusegraphConfig.cmake
+  ${PROJECT_BINARY_DIR}/fusegraphConfigVersion.cmake cmake/FusegraphPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fusegraph)

@@ -1,0 +1,31 @@
+# fusegraph_add_plugin(<name> SOURCES <src>... [LIBRARIES <lib>...])
+#
+# Builds the plugin module `fusegraph_<name>` (a MODULE library with hidden visibility, holding
+# the manifest) into lib/fusegraph/plugins, plus `<name>_objects`, an OBJECT library with the same
+# sources for executables that link the plugin statically (tests, embedded builds). Used in tree
+# and, from the installed package, by third-party plugins.
+function(fusegraph_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  if(TARGET fusegraph::framework)
+    set(_fw fusegraph::framework)
+    set(_entry fusegraph::plugin_entry)
+  else()
+    set(_fw framework)
+    set(_entry plugin_entry)
+  endif()
+  add_library(${name}_objects OBJECT ${ARG_SOURCES})
+  target_link_libraries(${name}_objects PUBLIC ${_fw} ${ARG_LIBRARIES})
+  set_target_properties(${name}_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+  if(DEFINED FUSEGRAPH_WARNINGS)
+    target_compile_options(${name}_objects PRIVATE ${FUSEGRAPH_WARNINGS})
+  endif()
+  add_library(fusegraph_${name} MODULE $<TARGET_OBJECTS:${name}_objects>)
+  target_link_libraries(fusegraph_${name} PRIVATE ${_fw} ${_entry} ${ARG_LIBRARIES})
+  set_target_properties(fusegraph_${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
+  if(DEFINED FUSEGRAPH_PLUGIN_SUBDIR AND NOT TARGET fusegraph::framework)
+    set_target_properties(fusegraph_${name} PROPERTIES
+      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FUSEGRAPH_PLUGIN_SUBDIR})
+    install(TARGETS fusegraph_${name} LIBRARY DESTINATION ${FUSEGRAPH_PLUGIN_SUBDIR})
+  endif()
+endfunction()

@@ -1,0 +1,123 @@
+// The node API: what every estimator, source and sink implements.
+//
+// A node declares its typed ports and reads its parameters in `configure`, and does the work of
+// one time step in `step` (DESIGN "Nodes and ports"). The header of a node is its contract: a doc
+// block lists its ports (name, type, unit) and parameters; the constructor does nothing heavy.
+//
+// Life cycle, driven by fusegraph::Graph:
+//   configure(params, ports)   once; declare ports, read params (throw ConfigError on bad ones)
+//   start()                    once, after every connection is made (open files, size buffers)
+//   step(tick)                 once per sample, in topological order; no allocation, no throw
+//                              except for a fatal input error (a malformed file row)
+//   latch()                    non-feedthrough nodes only, after every node has stepped
+//   finish()                   once, after the last sample of a successful run (commit outputs)
+//   report(r)                  counters for the run summary (skipped samples, NaN inputs, ...)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fusegraph/params.hpp"
+#include "fusegraph/port.hpp"
+
+namespace fusegraph {
+
+/// The current sample: its index (0-based) and the clock source's timestamp (s).
+struct Tick {
+  std::int64_t index = 0;
+  double time = 0.0;
+};
+
+/// Counters a node reports after a run ("rows skipped: 3").
+class Report {
+ public:
+  struct Line {
+    std::string name;
+    std::int64_t count = 0;
+    std::string note;
+  };
+  void count(std::string name, std::int64_t count, std::string note = {}) {
+    lines_.push_back({std::move(name), count, std::move(note)});
+  }
+  const std::vector<Line>& lines() const { return lines_; }
+
+ private:
+  std::vector<Line> lines_;
+};
+
+/// The ports a node declares. The handles live in the node (members); the graph binds them.
+class Ports {
+ public:
+  struct Declared {
+    std::string name;
+    PortType type;
+    std::string description;
+    InputPortBase* input = nullptr;
+    OutputPortBase* output = nullptr;
+    int fixed_dim = 0;  // N of the handle (-1 = Eigen::Dynamic)
+  };
+
+  template <int N>
+  void input(std::string name, const PortType& type, InputPort<N>& port, std::string description) {
+    add(std::move(name), type, &port, nullptr, N, std::move(description));
+  }
+  template <int N>
+  void output(std::string name, const PortType& type, OutputPort<N>& port,
+              std::string description) {
+    add(std::move(name), type, nullptr, &port, N, std::move(description));
+  }
+
+  const std::vector<Declared>& inputs() const { return inputs_; }
+  const std::vector<Declared>& outputs() const { return outputs_; }
+
+ private:
+  void add(std::string name, const PortType& type, InputPortBase* in, OutputPortBase* out,
+           int fixed_dim, std::string description);
+  std::vector<Declared> inputs_;
+  std::vector<Declared> outputs_;
+};
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  Node() = default;
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  virtual void configure(const Params& params, Ports& ports) = 0;
+  virtual void start() {}
+  virtual void step(const Tick& tick) = 0;
+  /// Back to the state right after start().
+  virtual void reset() {}
+  virtual void finish() {}
+  virtual void report(Report& /*r*/) const {}
+
+  /// False for nodes whose outputs at step k depend only on inputs before k (a delay). The graph
+  /// may close a cycle through such a node; it steps first and latches its inputs in latch().
+  virtual bool feedthrough() const { return true; }
+  virtual void latch() {}
+
+  /// Sources produce samples. The graph's clock is its first source: advance() fills its
+  /// outputs with the next sample and sets *time; false means the run is over. Other sources are
+  /// stepped like any node and deliver valid = false between their own samples.
+  virtual bool is_source() const { return false; }
+  virtual bool advance(double* /*time*/) { return false; }
+  /// Fraction of the input consumed, in [0, 1], or negative if unknown (for progress display).
+  virtual double progress() const { return -1.0; }
+
+  /// The node's name in the graph (set by the graph before configure).
+  const std::string& name() const { return name_; }
+
+ private:
+  friend class Graph;
+  std::string name_;
+};
+
+/// Convenience base for sources.
+class Source : public Node {
+ public:
+  bool is_source() const override { return true; }
+};
+
+}  // namespace fusegraph
