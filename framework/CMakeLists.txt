@@ -14,7 +14,7 @@ add_library(framework SHARED
   src/graph_builder.cc
   src/csv_reader.cc
   src/csv_writer.cc
-  src/imu_calibration.cc
+  src/imu_calibration.cc src/imu_noise.cc src/strict_map.cc
 )
 add_library(fusegraph::framework ALIAS framework)
 set_target_properties(framework PROPERTIES OUTPUT_NAME fusegraph VERSION ${PROJECT_VERSION}
