@@ -1,0 +1,104 @@
+// CSV throughput: rows per second for 15 numeric columns (DESIGN "Performance": ≥ 1 million
+// rows/s on one core), plain and gzip input, and the writer.
+//
+// The input is generated once per process in the temporary folder: a time column and 14 sensor
+// channels. "typical" cells have 6 decimals (what loggers write, 8-10 characters); "full" cells
+// are 17-significant-digit round-trip text, the worst case for the number parser.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fusegraph/csv.hpp"
+
+namespace {
+
+constexpr int kColumns = 15;
+constexpr int kRows = 200000;
+
+std::vector<std::string> header() {
+  std::vector<std::string> h{"t"};
+  for (int i = 1; i < kColumns; ++i) h.push_back("c" + std::to_string(i));
+  return h;
+}
+
+std::vector<double> row(int i, std::mt19937_64& rng, bool full_precision) {
+  std::normal_distribution<double> noise(0.0, 2.0);
+  std::vector<double> v(kColumns);
+  v[0] = i * 0.005;
+  for (int c = 1; c < kColumns; ++c) {
+    const double x = std::sin(0.01 * i + c) * 9.81 + noise(rng);
+    v[c] = full_precision ? x : std::round(x * 1e6) / 1e6;
+  }
+  return v;
+}
+
+/// The generated input file for (full precision, gzip); made on first use, removed at exit.
+const std::string& input(bool full_precision, bool gzip) {
+  static std::map<std::pair<bool, bool>, std::string> files;
+  static struct Cleanup {
+    ~Cleanup() {
+      for (const auto& [key, path] : files) std::filesystem::remove(path);
+    }
+  } cleanup;
+  auto& path = files[{full_precision, gzip}];
+  if (path.empty()) {
+    path = (std::filesystem::temp_directory_path() /
+            ("fusegraph_csv_bench_" + std::to_string(::getpid()) + (full_precision ? "_full" : "") +
+             (gzip ? ".csv.gz" : ".csv")))
+               .string();
+    std::mt19937_64 rng(1);
+    fusegraph::CsvWriter w(path, header());
+    for (int i = 0; i < kRows; ++i) w.write_row(row(i, rng, full_precision));
+    w.commit();
+  }
+  return path;
+}
+
+void read_file(benchmark::State& state, bool full_precision, bool gzip) {
+  const std::string& path = input(full_precision, gzip);
+  double checksum = 0.0;
+  for (auto _ : state) {
+    fusegraph::CsvReader r(path);
+    while (r.next()) checksum += r.value(kColumns - 1);
+    benchmark::DoNotOptimize(checksum);
+  }
+  state.SetItemsProcessed(state.iterations() * kRows);
+  state.counters["bytes_per_row"] = static_cast<double>(std::filesystem::file_size(path)) / kRows;
+}
+
+void BM_CsvRead15Columns(benchmark::State& s) { read_file(s, false, false); }
+void BM_CsvRead15ColumnsGzip(benchmark::State& s) { read_file(s, false, true); }
+void BM_CsvRead15ColumnsFullPrecision(benchmark::State& s) { read_file(s, true, false); }
+
+void BM_CsvWrite15Columns(benchmark::State& state) {
+  const bool gzip = state.range(0) != 0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() /
+       ("fusegraph_csv_bench_out_" + std::to_string(::getpid()) + (gzip ? ".csv.gz" : ".csv")))
+          .string();
+  std::mt19937_64 rng(2);
+  std::vector<std::vector<double>> rows;
+  for (int i = 0; i < 1000; ++i) rows.push_back(row(i, rng, true));
+  for (auto _ : state) {
+    fusegraph::CsvWriter w(path, header());
+    for (int i = 0; i < kRows; ++i) w.write_row(rows[i % rows.size()]);
+    w.commit();
+  }
+  std::filesystem::remove(path);
+  state.SetItemsProcessed(state.iterations() * kRows);
+}
+
+}  // namespace
+
+BENCHMARK(BM_CsvRead15Columns)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CsvRead15ColumnsGzip)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CsvRead15ColumnsFullPrecision)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CsvWrite15Columns)->Arg(0)->Arg(1)->ArgName("gzip")->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

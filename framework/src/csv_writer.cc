@@ -1,0 +1,235 @@
+// Atomic, buffered CSV writer (contract in fusegraph/csv.hpp).
+//
+// Rows are formatted with std::to_chars into one buffer, which goes to the temporary file with a
+// single write() (or gzwrite) when it fills. commit() flushes, fsyncs and renames the temporary
+// over the final path: readers see either the old file or the complete new one.
+#include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "fusegraph/csv.hpp"
+
+namespace fusegraph {
+namespace {
+
+constexpr std::size_t kMaxCellChars = 32;  // "-1.2345678901234567e-308" and a delimiter
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix.data(), suffix.size()) == 0;
+}
+
+std::string quoted_if_needed(const std::string& name, char delimiter) {
+  if (name.find_first_of(std::string{delimiter, '"', '\n', '\r'}) == std::string::npos &&
+      (name.empty() || (name.front() != ' ' && name.back() != ' '))) {
+    return name;
+  }
+  std::string q = "\"";
+  for (char c : name) {
+    q += c;
+    if (c == '"') q += '"';
+  }
+  return q + "\"";
+}
+
+}  // namespace
+
+struct CsvWriter::Impl {
+  std::string path;
+  std::string tmp_path;
+  CsvWriteOptions opt;
+  std::size_t columns = 0;
+  int fd = -1;
+  gzFile gz = nullptr;
+  std::unique_ptr<char[]> buf;
+  std::size_t cap = 0;
+  std::size_t len = 0;
+  std::int64_t rows = 0;
+  bool committed = false;
+
+  [[noreturn]] void fail(const std::string& what, int err) const {
+    throw CsvError(path, 0, "", what + ": " + std::strerror(err));
+  }
+
+  void flush() {
+    if (len == 0) return;
+    if (gz != nullptr) {
+      const int n = gzwrite(gz, buf.get(), static_cast<unsigned>(len));
+      if (n <= 0) {
+        int code = 0;
+        const char* what = gzerror(gz, &code);
+        throw CsvError(
+            path, 0, "",
+            std::string("write failed: ") + (code == Z_ERRNO ? std::strerror(errno) : what));
+      }
+    } else {
+      const char* p = buf.get();
+      std::size_t left = len;
+      while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0) {
+          if (errno == EINTR) continue;
+          fail("write failed", errno);
+        }
+        p += n;
+        left -= static_cast<std::size_t>(n);
+      }
+    }
+    len = 0;
+  }
+
+  void put(std::string_view text) {
+    if (cap - len < text.size()) flush();
+    if (text.size() > cap) {  // a header longer than the buffer: write it through
+      std::memcpy(buf.get(), text.data(), cap);
+      len = cap;
+      flush();
+      put(text.substr(cap));
+      return;
+    }
+    std::memcpy(buf.get() + len, text.data(), text.size());
+    len += text.size();
+  }
+
+  /// Closes the temporary; with `keep` false also deletes it. Never throws.
+  void discard() noexcept {
+    if (gz != nullptr) {
+      gzclose(gz);
+      gz = nullptr;
+    }
+    if (fd >= 0) {
+      ::close(fd);
+      fd = -1;
+    }
+    if (!tmp_path.empty()) {
+      ::unlink(tmp_path.c_str());
+      tmp_path.clear();
+    }
+  }
+
+  ~Impl() {
+    if (!committed) discard();
+  }
+};
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header,
+                     const CsvWriteOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.path = path;
+  w.opt = options;
+  w.columns = header.size();
+  if (header.empty()) throw CsvError(path, 0, "", "a CSV file needs at least one column");
+  if (options.precision < 0 || options.precision > 17) {
+    throw CsvError(path, 0, "", "precision must be 0 (shortest) or 1..17 significant digits");
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw CsvError(path, 0, "", "cannot write: is a folder");
+  }
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) {
+    std::filesystem::create_directories(parent, ec);
+    if (ec) {
+      throw CsvError(path, 0, "", "cannot create folder " + parent.string() + ": " + ec.message());
+    }
+  }
+  // "<path>.tmp.<pid>", or "<path>.tmp.<pid>.<k>" if another writer in this process has it.
+  const std::string base = path + ".tmp." + std::to_string(::getpid());
+  for (int k = 0; w.fd < 0; ++k) {
+    w.tmp_path = k == 0 ? base : base + "." + std::to_string(k);
+    w.fd = ::open(w.tmp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (w.fd < 0 && (errno != EEXIST || k > 1000)) {
+      const int err = errno;
+      w.tmp_path.clear();
+      w.fail("cannot create the temporary file", err);
+    }
+  }
+  if (ends_with(path, ".gz")) {
+    const int level = options.gzip_level < 1 || options.gzip_level > 9 ? 6 : options.gzip_level;
+    const int gz_fd = ::dup(w.fd);  // gzclose closes its descriptor; keep ours for fsync
+    const std::string mode = "wb" + std::to_string(level);
+    w.gz = gz_fd < 0 ? nullptr : gzdopen(gz_fd, mode.c_str());
+    if (w.gz == nullptr) {
+      if (gz_fd >= 0) ::close(gz_fd);
+      w.fail("cannot start gzip output", errno == 0 ? ENOMEM : errno);
+    }
+    gzbuffer(w.gz, 256 * 1024);
+  }
+  w.cap = std::max(options.buffer_bytes, w.columns * kMaxCellChars + 2);
+  w.buf = std::make_unique<char[]>(w.cap);
+  std::string line;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (i > 0) line += options.delimiter;
+    line += quoted_if_needed(header[i], options.delimiter);
+  }
+  line += '\n';
+  w.put(line);
+}
+
+CsvWriter::~CsvWriter() = default;
+CsvWriter::CsvWriter(CsvWriter&&) noexcept = default;
+CsvWriter& CsvWriter::operator=(CsvWriter&&) noexcept = default;
+
+void CsvWriter::write_row(std::span<const double> values) {
+  Impl& w = *impl_;
+  if (w.committed) throw CsvError(w.path, 0, "", "write after commit");
+  if (values.size() != w.columns) {
+    throw std::invalid_argument("CsvWriter::write_row: " + std::to_string(values.size()) +
+                                " values for " + std::to_string(w.columns) + " columns (" + w.path +
+                                ")");
+  }
+  if (w.cap - w.len < w.columns * kMaxCellChars + 1) w.flush();
+  char* p = w.buf.get() + w.len;
+  char* const end = w.buf.get() + w.cap;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) *p++ = w.opt.delimiter;
+    const double v = values[i];
+    if (std::isnan(v)) continue;  // missing: empty cell
+    const auto result = w.opt.precision == 0
+                            ? std::to_chars(p, end, v)
+                            : std::to_chars(p, end, v, std::chars_format::general, w.opt.precision);
+    p = result.ptr;
+  }
+  *p++ = '\n';
+  w.len = static_cast<std::size_t>(p - w.buf.get());
+  ++w.rows;
+}
+
+void CsvWriter::commit() {
+  Impl& w = *impl_;
+  if (w.committed) throw CsvError(w.path, 0, "", "committed twice");
+  try {
+    w.flush();
+    if (w.gz != nullptr) {
+      const int rc = gzclose(w.gz);
+      w.gz = nullptr;
+      if (rc != Z_OK) throw CsvError(w.path, 0, "", "gzip output failed to finish");
+    }
+    if (::fsync(w.fd) != 0) w.fail("fsync failed", errno);
+    const int fd = w.fd;
+    w.fd = -1;
+    if (::close(fd) != 0) w.fail("close failed", errno);
+    if (::rename(w.tmp_path.c_str(), w.path.c_str()) != 0) {
+      w.fail("cannot rename " + w.tmp_path + " to the final name", errno);
+    }
+  } catch (...) {
+    w.discard();
+    throw;
+  }
+  w.tmp_path.clear();
+  w.committed = true;
+}
+
+const std::string& CsvWriter::path() const { return impl_->path; }
+const std::string& CsvWriter::temporary_path() const { return impl_->tmp_path; }
+std::int64_t CsvWriter::rows() const { return impl_->rows; }
+bool CsvWriter::committed() const { return impl_->committed; }
+
+}  // namespace fusegraph
