@@ -33,6 +33,12 @@ std::string csv_error_message(const std::string& file, std::int64_t line, const 
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
+/// The first `c` in [b, e), or nullptr.
+const char* find_char(const char* b, const char* e, char c) {
+  if (b >= e) return nullptr;
+  return static_cast<const char*>(std::memchr(b, c, static_cast<std::size_t>(e - b)));
+}
+
 void trim(const char*& b, const char*& e) {
   while (b < e && is_blank(*b)) ++b;
   while (e > b && is_blank(e[-1])) --e;
@@ -174,7 +180,7 @@ struct CsvReader::Impl {
     if (s < e && *s == '"') {
       const char* q = s + 1;
       for (;;) {
-        const char* quote = static_cast<const char*>(std::memchr(q, '"', e - q));
+        const char* quote = find_char(q, e, '"');
         if (quote == nullptr) return false;
         if (quote + 1 < e && quote[1] == '"') {
           q = quote + 2;
@@ -189,7 +195,7 @@ struct CsvReader::Impl {
         return true;
       }
     }
-    const char* d = static_cast<const char*>(std::memchr(p, opt.delimiter, e - p));
+    const char* d = find_char(p, e, opt.delimiter);
     *cb = p;
     *ce = d == nullptr ? e : d;
     *after = *ce;
