@@ -2,3 +2,10 @@
 fusegraph_add_test(test_rotation SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_rotation.cc)
 fusegraph_add_test(test_kalman SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_kalman.cc)
 fusegraph_add_test(test_linear_system SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_linear_system.cc)
+# ExtendedKalmanFilter<Model> (ceres::Jet autodiff; only the header-only ceres/jet.h is used).
+find_path(FUSEGRAPH_CERES_JET_INCLUDE ceres/jet.h)
+if(FUSEGRAPH_CERES_JET_INCLUDE)
+  fusegraph_add_test(test_extended_kalman_filter
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_extended_kalman_filter.cc)
+  target_include_directories(test_extended_kalman_filter SYSTEM PRIVATE ${FUSEGRAPH_CERES_JET_INCLUDE})
+endif()
