@@ -1,0 +1,1 @@
+fusegraph_add_plugin(csv_sink SOURCES csv_sink.cc)

@@ -1,0 +1,87 @@
+#include "csv_sink.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "fusegraph/plugin.hpp"
+
+namespace fusegraph::csv {
+
+void CsvSink::configure(const Params& p, Ports& ports) {
+  path_ = p.path("path", "CSV file to write (.gz: compressed); replaced only on success");
+  names_ = p.texts("inputs", {}, "input port names, one column group each");
+  every_ = p.integer("every", 1, "write every n-th sample", Check::at_least(1));
+  precision_ = static_cast<int>(
+      p.integer("precision", 0, "significant digits (0: shortest text that reads back exactly)",
+                Check::range(0, 17)));
+  if (p.describing()) return;
+  if (names_.empty()) p.fail("inputs", "at least one input port name is needed");
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    const std::string& n = names_[i];
+    if (n.empty() || n == "t") {
+      p.fail("inputs", n.empty() ? "an input name is empty" : "'t' is the time column's name");
+    }
+    if (std::find(names_.begin(), names_.begin() + static_cast<long>(i), n) !=
+        names_.begin() + static_cast<long>(i)) {
+      p.fail("inputs", "input '" + n + "' is listed twice");
+    }
+  }
+  inputs_.clear();
+  inputs_.resize(names_.size());
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    ports.input(names_[i], types::kAny, inputs_[i], "values to write");
+  }
+}
+
+void CsvSink::start() {
+  std::vector<std::string> header{"t"};
+  for (std::size_t i = 0; i < inputs_.size(); ++i) {
+    const PortType& type = inputs_[i].type();
+    const int dim = inputs_[i].dim();
+    if (dim == 1) {
+      header.push_back(names_[i]);
+    } else {
+      for (int c = 0; c < dim; ++c) header.push_back(names_[i] + "." + type.component(c));
+    }
+  }
+  CsvWriteOptions options;
+  options.precision = precision_;
+  writer_ = std::make_unique<CsvWriter>(path_, header, options);
+  row_.assign(header.size(), std::numeric_limits<double>::quiet_NaN());
+  ticks_ = rows_ = invalid_cells_ = 0;
+}
+
+void CsvSink::step(const Tick& tick) {
+  if (ticks_++ % every_ != 0) return;
+  row_[0] = tick.time;
+  std::size_t k = 1;
+  for (const auto& in : inputs_) {
+    const int dim = in.dim();
+    if (in.valid()) {
+      std::copy(in.data(), in.data() + dim, row_.begin() + static_cast<long>(k));
+    } else {
+      std::fill_n(row_.begin() + static_cast<long>(k), dim,
+                  std::numeric_limits<double>::quiet_NaN());
+      ++invalid_cells_;
+    }
+    k += static_cast<std::size_t>(dim);
+  }
+  writer_->write_row(row_);
+  ++rows_;
+}
+
+void CsvSink::finish() {
+  if (writer_) writer_->commit();
+}
+
+void CsvSink::reset() { start(); }
+
+void CsvSink::report(Report& r) const {
+  r.count("rows written", rows_, path_);
+  if (invalid_cells_ > 0) r.count("invalid inputs written empty", invalid_cells_);
+}
+
+FUSEGRAPH_REGISTER_NODE(CsvSink, "csv_sink",
+                        "writes chosen ports to a CSV file, atomically (temporary + rename)");
+
+}  // namespace fusegraph::csv

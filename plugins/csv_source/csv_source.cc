@@ -1,0 +1,234 @@
+#include "csv_source.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fusegraph/plugin.hpp"
+
+namespace fusegraph::csv {
+namespace {
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+void CsvSource::configure(const Params& p, Ports& ports) {
+  path_ = p.path("path", "CSV or .csv.gz file with a header row");
+  time_column_ = p.text("time", "t", "name of the time column");
+  time_where_ = p.where(p.has("time") ? "time" : "");
+  rate_ = p.optional_number("rate", "sample rate of a file without a time column (replaces 'time')",
+                            Check::positive(), "Hz");
+  if (rate_ && p.has("time")) p.fail("rate", "give either 'time' (a column) or 'rate', not both");
+  time_scale_ = p.number("time_scale", 1.0, "seconds per unit of the time column (0.001 for ms)",
+                         Check::positive(), "s");
+  skip_bad_rows_ = p.boolean("skip_bad_rows", false,
+                             "skip and count malformed rows instead of stopping the run");
+  start_time_ =
+      p.optional_number("start", "first time delivered (earlier rows are skipped)", {}, "s");
+  stop_time_ = p.optional_number("stop", "the run ends after this time", {}, "s");
+  if (start_time_ && stop_time_ && *stop_time_ < *start_time_) {
+    p.fail("stop", "must not be before 'start'");
+  }
+
+  const Params out = p.child("outputs", "one output port per entry: {type, columns, scale}");
+  std::vector<std::string> names = out.keys();
+  if (out.describing()) names = {"<port>"};
+  if (names.empty()) {
+    p.fail("outputs",
+           "at least one output is needed, e.g. {accel: {type: vector3, columns: "
+           "[ax, ay, az]}}");
+  }
+  outputs_.clear();
+  for (const std::string& name : names) {
+    const Params o = out.child(name, "an output port");
+    auto output = std::make_unique<Output>();
+    output->name = name;
+    const std::string type_name =
+        o.required_text("type", "port type (scalar, vector3, euler, quaternion, imu, vector<n>)");
+    output->columns = o.texts("columns", {}, "column names, one per component of the type");
+    // `scale` is one number (scale: 2) or a list (scale: [1, 1, -1]).
+    const char* scale_doc = "factor on the cells: one number, or one per column";
+    std::vector<double> scale;
+    try {
+      scale = o.numbers("scale", {1.0}, scale_doc);
+    } catch (const ConfigError&) {
+      scale = {o.number("scale", 1.0, scale_doc)};
+    }
+    if (o.describing()) break;
+    output->type = types::by_name(type_name);
+    if (output->type.dim <= 0 || output->type.is_any()) {
+      o.fail("type", "unknown port type '" + type_name + "'");
+    }
+    const int dim = output->type.dim;
+    if (static_cast<int>(output->columns.size()) != dim) {
+      o.fail("columns", "type '" + output->type.name + "' has " + std::to_string(dim) +
+                            " components but " + std::to_string(output->columns.size()) +
+                            " columns are given");
+    }
+    if (scale.size() != 1 && static_cast<int>(scale.size()) != dim) {
+      o.fail("scale", "expected 1 or " + std::to_string(dim) + " numbers, got " +
+                          std::to_string(scale.size()));
+    }
+    output->scale = scale.size() == 1 ? Eigen::VectorXd::Constant(dim, scale[0])
+                                      : Eigen::Map<const Eigen::VectorXd>(scale.data(), dim).eval();
+    output->columns_where = o.where("columns");
+    output->columns_key = "outputs." + name + ".columns";
+    outputs_.push_back(std::move(output));
+  }
+  for (auto& o : outputs_) {
+    ports.output(o->name, o->type, o->port, "columns " + join(o->columns));
+  }
+}
+
+void CsvSource::start() {
+  CsvReadOptions options;
+  options.skip_bad_rows = skip_bad_rows_;
+  reader_ = std::make_unique<CsvReader>(path_, options);
+  std::vector<int> selection;
+  const auto lookup = [&](const std::string& column, const Location& where,
+                          const std::string& key) {
+    const int index = reader_->find_column(column);
+    if (index < 0) {
+      throw ConfigError(where, key,
+                        "column '" + column + "' is not in the header of " + path_ + " (" +
+                            join(reader_->header()) + ")");
+    }
+    try {
+      return reader_->column(column);  // also rejects a name the header has twice
+    } catch (const CsvError& e) {
+      throw ConfigError(where, key, e.what());
+    }
+  };
+  if (!rate_) selection.push_back(lookup(time_column_, time_where_, "time"));
+  for (auto& o : outputs_) {
+    o->first_slot = static_cast<int>(selection.size());
+    for (const auto& c : o->columns)
+      selection.push_back(lookup(c, o->columns_where, o->columns_key));
+    o->invalid = 0;
+  }
+  pending_row_.assign(selection.size(), 0.0);
+  deliver_row_.assign(selection.size(), 0.0);
+  reader_->select(std::move(selection));
+  have_last_ = false;
+  clock_ = false;
+  primed_ = false;
+  pending_ = false;
+  delivered_ = non_increasing_ = missing_time_ = before_start_ = superseded_ = 0;
+}
+
+void CsvSource::reset() { start(); }
+
+bool CsvSource::read_row() {
+  for (;;) {
+    if (!reader_->next()) return false;
+    double t;
+    if (rate_) {  // the row's position among the data rows, bad ones included
+      t = static_cast<double>(reader_->rows() + reader_->skipped_rows() - 1) / *rate_;
+    } else {
+      t = reader_->value(0) * time_scale_;
+    }
+    if (!std::isfinite(t)) {
+      ++missing_time_;
+      continue;
+    }
+    if (have_last_ && !(t > last_time_)) {
+      ++non_increasing_;
+      continue;
+    }
+    last_time_ = t;
+    have_last_ = true;
+    if (start_time_ && t < *start_time_) {
+      ++before_start_;
+      continue;
+    }
+    if (stop_time_ && t > *stop_time_) return false;
+    row_time_ = t;
+    return true;
+  }
+}
+
+void CsvSource::publish(std::span<const double> row, double t) {
+  for (auto& o : outputs_) {
+    auto v = o->port.value();
+    bool ok = true;
+    for (int i = 0; i < o->type.dim; ++i) {
+      const double cell = row[static_cast<std::size_t>(o->first_slot + i)];
+      ok = ok && std::isfinite(cell);
+      v[i] = o->scale[i] * cell;
+    }
+    if (ok) {
+      o->port.mark(t);
+    } else {
+      o->port.invalidate(t);
+      ++o->invalid;
+    }
+  }
+  ++delivered_;
+}
+
+void CsvSource::invalidate_all(double t) {
+  for (auto& o : outputs_) o->port.invalidate(t);
+}
+
+bool CsvSource::advance(double* time) {
+  clock_ = true;
+  if (!read_row()) return false;
+  publish(reader_->values(), row_time_);
+  *time = row_time_;
+  return true;
+}
+
+void CsvSource::step(const Tick& tick) {
+  if (clock_) return;  // the clock's outputs were set by advance()
+  const auto take = [&] {
+    pending_ = read_row();
+    if (pending_) {
+      std::copy(reader_->values().begin(), reader_->values().end(), pending_row_.begin());
+      pending_time_ = row_time_;
+    }
+  };
+  if (!primed_) {
+    take();
+    primed_ = true;
+  }
+  // Deliver the latest row at or before the tick; rows it supersedes are dropped and counted.
+  bool have = false;
+  double time = 0.0;
+  while (pending_ && pending_time_ <= tick.time) {
+    if (have) ++superseded_;
+    std::swap(deliver_row_, pending_row_);  // no allocation: both hold one row
+    time = pending_time_;
+    have = true;
+    take();
+  }
+  if (have) {
+    publish(deliver_row_, time);
+  } else {
+    invalidate_all(tick.time);
+  }
+}
+
+void CsvSource::report(Report& r) const {
+  r.count("rows delivered", delivered_);
+  for (const auto& o : outputs_) {
+    if (o->invalid > 0) r.count(o->name + ": invalid (missing cells)", o->invalid);
+  }
+  if (reader_ && reader_->skipped_rows() > 0) {
+    r.count("malformed rows skipped", reader_->skipped_rows(), reader_->first_skip_reason());
+  }
+  if (non_increasing_ > 0) r.count("rows skipped: time not increasing", non_increasing_);
+  if (missing_time_ > 0) r.count("rows skipped: time missing", missing_time_);
+  if (before_start_ > 0) r.count("rows before start", before_start_);
+  if (superseded_ > 0) r.count("rows dropped: several before one tick", superseded_);
+}
+
+double CsvSource::progress() const { return reader_ ? reader_->progress() : -1.0; }
+
+FUSEGRAPH_REGISTER_NODE(CsvSource, "csv_source",
+                        "samples from a CSV/.csv.gz file: one output port per column group");
+
+}  // namespace fusegraph::csv

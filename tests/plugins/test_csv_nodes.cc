@@ -1,0 +1,316 @@
+// csv_source → csv_sink pipelines built from YAML: values, invalid cells, timestamps, secondary
+// sources, decimation, atomic output after a failed run, and configuration errors with lines.
+// The plugins are linked statically.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fusegraph/csv.hpp"
+#include "fusegraph/graph.hpp"
+
+namespace fs = std::filesystem;
+
+namespace fusegraph {
+namespace {
+
+Registry& static_registry() {
+  static Registry reg = [] {
+    Registry r;
+    r.add_static(detail::local_manifest());
+    return r;
+  }();
+  return reg;
+}
+
+Graph build(const std::string& yaml) {
+  GraphOptions o;
+  o.registry = &static_registry();
+  o.scan_plugins = false;
+  return Graph::from_yaml(yaml, "test.yaml", ".", o);
+}
+
+std::int64_t report_count(const RunSummary& s, const std::string& node, const std::string& line) {
+  for (const auto& r : s.reports) {
+    if (r.node != node) continue;
+    for (const auto& l : r.report.lines()) {
+      if (l.name == line) return l.count;
+    }
+  }
+  return -1;
+}
+
+class CsvNodes : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("fusegraph_csv_nodes_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    out_ = (dir_ / "out" / "result.csv").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string file(const std::string& name, const std::string& content) const {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+  static std::string slurp(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  /// Header and rows of the output file.
+  std::vector<std::vector<double>> output(std::vector<std::string>* header = nullptr) const {
+    CsvReadOptions opt;
+    opt.allow_empty = true;
+    CsvReader r(out_, opt);
+    if (header) *header = r.header();
+    std::vector<std::vector<double>> rows;
+    while (r.next()) rows.emplace_back(r.values().begin(), r.values().end());
+    return rows;
+  }
+
+  fs::path dir_;
+  std::string out_;
+};
+
+TEST_F(CsvNodes, CopiesScaledColumnsAndLeavesInvalidOutputsEmpty) {
+  const auto in = file("in.csv",
+                       "t,label,ax,ay,az,temp\n"
+                       "0.00,a,0.1,0.2,9.81,25.5\n"
+                       "0.01,b,0.3,,9.80,25.75\n"
+                       "0.02,c,0.5,NaN,9.79,\n"
+                       "0.03,d,0.7,0.8,inf,26\n"
+                       "0.04,e,-1e-3,2.5e2,9.78,26.25\n");
+  Graph g = build(R"(nodes:
+  src:
+    type: csv_source
+    params:
+      path: )" + in +
+                  R"(
+      outputs:
+        accel: {type: vector3, columns: [ax, ay, az]}
+        temp:  {type: scalar, columns: [temp], scale: 2}
+        az:    {type: scalar, columns: [az]}
+  out: {type: csv_sink, params: {path: )" +
+                  out_ + R"(, inputs: [accel, temp, az]}}
+connections:
+  - src.accel -> out.accel
+  - src.temp -> out.temp
+  - src.az -> out.az
+)");
+  const RunSummary s = g.run();
+  EXPECT_EQ(s.samples, 5);
+  std::vector<std::string> header;
+  const auto rows = output(&header);
+  EXPECT_EQ(header, (std::vector<std::string>{"t", "accel.x", "accel.y", "accel.z", "temp", "az"}));
+  ASSERT_EQ(rows.size(), 5u);
+  const double nan = std::nan("");
+  const std::vector<std::vector<double>> expected = {{0.00, 0.1, 0.2, 9.81, 51.0, 9.81},
+                                                     {0.01, nan, nan, nan, 51.5, 9.80},
+                                                     {0.02, nan, nan, nan, nan, 9.79},
+                                                     {0.03, nan, nan, nan, 52.0, nan},
+                                                     {0.04, -1e-3, 2.5e2, 9.78, 52.5, 9.78}};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < expected[i].size(); ++j) {
+      if (std::isnan(expected[i][j])) {
+        EXPECT_TRUE(std::isnan(rows[i][j])) << i << "," << j;
+      } else {
+        EXPECT_EQ(rows[i][j], expected[i][j]) << i << "," << j;  // exact: text round-trips
+      }
+    }
+  }
+  // Invalid inputs are empty cells, not zeros, in the file itself.
+  EXPECT_NE(slurp(out_).find("\n0.01,,,,51.5,9.8\n"), std::string::npos) << slurp(out_);
+  EXPECT_EQ(report_count(s, "src", "accel: invalid (missing cells)"), 3);
+  EXPECT_EQ(report_count(s, "src", "temp: invalid (missing cells)"), 1);
+  EXPECT_EQ(report_count(s, "src", "rows delivered"), 5);
+  EXPECT_EQ(report_count(s, "out", "rows written"), 5);
+  EXPECT_EQ(fs::directory_iterator(dir_ / "out")->path().filename(), "result.csv");
+}
+
+TEST_F(CsvNodes, ComponentNamesComeFromTheConnectedType) {
+  const auto in = file("in.csv", "time_ms,r,p,y,qw,qx,qy,qz\n1000,0.1,0.2,0.3,1,0,0,0\n");
+  Graph g = build(R"(nodes:
+  src:
+    type: csv_source
+    params:
+      path: )" + in +
+                  R"(
+      time: time_ms
+      time_scale: 0.001
+      outputs:
+        att: {type: euler, columns: [r, p, y]}
+        q: {type: quaternion, columns: [qw, qx, qy, qz]}
+  out: {type: csv_sink, params: {path: )" +
+                  out_ + R"(, inputs: [att, q]}}
+connections:
+  - src.att -> out.att
+  - src.q -> out.q
+)");
+  g.run();
+  EXPECT_EQ(slurp(out_), "t,att.roll,att.pitch,att.yaw,q.w,q.x,q.y,q.z\n1,0.1,0.2,0.3,1,0,0,0\n");
+}
+
+TEST_F(CsvNodes, NonIncreasingTimestampsAreSkippedAndCounted) {
+  const auto in = file("in.csv", "t,x\n0,1\n1,2\n1,3\n0.5,4\n,5\n2,6\n");
+  Graph g = build(R"(nodes:
+  src: {type: csv_source, params: {path: )" +
+                  in + R"(, outputs: {x: {type: scalar, columns: [x]}}}}
+  out: {type: csv_sink, params: {path: )" +
+                  out_ + R"(, inputs: [x]}}
+connections:
+  - src.x -> out.x
+)");
+  const RunSummary s = g.run();
+  EXPECT_EQ(s.samples, 3);
+  EXPECT_EQ(output(), (std::vector<std::vector<double>>{{0, 1}, {1, 2}, {2, 6}}));
+  EXPECT_EQ(report_count(s, "src", "rows skipped: time not increasing"), 2);
+  EXPECT_EQ(report_count(s, "src", "rows skipped: time missing"), 1);
+}
+
+TEST_F(CsvNodes, RateStartStopEveryAndPrecision) {
+  std::string text = "x\n";
+  for (int k = 0; k < 100; ++k) text += std::to_string(k) + ".123456\n";
+  const auto in = file("in.csv", text);
+  Graph g = build(R"(nodes:
+  src:
+    type: csv_source
+    params: {path: )" +
+                  in + R"(, rate: 50, start: 0.1, stop: 0.5,
+             outputs: {x: {type: scalar, columns: [x]}}}
+  out: {type: csv_sink, params: {path: )" +
+                  out_ + R"(, inputs: [x], every: 3, precision: 4}}
+connections:
+  - src.x -> out.x
+)");
+  const RunSummary s = g.run();
+  // Rows k = 5..25 have t = k/50 in [0.1, 0.5]; every third of them is written: k = 5, 8, ..., 23.
+  EXPECT_EQ(s.samples, 21);
+  const auto rows = output();
+  ASSERT_EQ(rows.size(), 7u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int k = 5 + 3 * static_cast<int>(i);
+    EXPECT_DOUBLE_EQ(rows[i][0], k / 50.0);
+    char expect[32];
+    std::snprintf(expect, sizeof expect, "%.4g", k + 0.123456);  // 4 significant digits
+    EXPECT_EQ(rows[i][1], std::stod(expect)) << k;
+  }
+  EXPECT_EQ(report_count(s, "src", "rows before start"), 5);
+}
+
+TEST_F(CsvNodes, SecondarySourceDeliversRowsAtOrBeforeTheTick) {
+  std::string clock = "t,a\n", slow = "t,b\n";
+  for (int k = 0; k < 10; ++k) clock += std::to_string(k * 0.1) + "," + std::to_string(k) + "\n";
+  // Rows at 0.05, 0.25 and 0.26 (both before the tick at 0.3: the older is dropped), 0.7.
+  slow += "0.05,100\n0.25,101\n0.26,102\n0.7,103\n";
+  const auto a = file("clock.csv", clock);
+  const auto b = file("slow.csv", slow);
+  Graph g = build(R"(nodes:
+  fast: {type: csv_source, params: {path: )" +
+                  a + R"(, outputs: {a: {type: scalar, columns: [a]}}}}
+  slow: {type: csv_source, params: {path: )" +
+                  b + R"(, outputs: {b: {type: scalar, columns: [b]}}}}
+  out: {type: csv_sink, params: {path: )" +
+                  out_ + R"(, inputs: [a, b]}}
+connections:
+  - fast.a -> out.a
+  - slow.b -> out.b
+)");
+  const RunSummary s = g.run();
+  EXPECT_EQ(s.samples, 10);
+  const auto rows = output();
+  ASSERT_EQ(rows.size(), 10u);
+  const double nan = std::nan("");
+  const std::vector<double> b_expected = {nan, 100, nan, 102, nan, nan, nan, 103, nan, nan};
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(rows[k][1], k);
+    if (std::isnan(b_expected[k])) {
+      EXPECT_TRUE(std::isnan(rows[k][2])) << k;
+    } else {
+      EXPECT_EQ(rows[k][2], b_expected[k]) << k;
+    }
+  }
+  EXPECT_EQ(report_count(s, "slow", "rows dropped: several before one tick"), 1);
+  EXPECT_EQ(report_count(s, "slow", "rows delivered"), 3);
+}
+
+TEST_F(CsvNodes, FailedRunLeavesNoOutputAndKeepsAnOldOne) {
+  const auto in = file("in.csv", "t,x\n0,1\n1,2\n2,3\n3,x1\n4,5\n");
+  fs::create_directories(dir_ / "out");
+  std::ofstream(out_) << "previous result\n";
+  std::optional<Graph> g = build(R"(nodes:
+  src: {type: csv_source, params: {path: )" +
+                                 in + R"(, outputs: {x: {type: scalar, columns: [x]}}}}
+  out: {type: csv_sink, params: {path: )" +
+                                 out_ + R"(, inputs: [x]}}
+connections:
+  - src.x -> out.x
+)");
+  try {
+    g->run();
+    FAIL() << "the malformed row did not stop the run";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(std::string(e.what()), in + ":5: column 'x': not a number: \"x1\"");
+  }
+  EXPECT_EQ(slurp(out_), "previous result\n");
+  g.reset();  // destroying the graph deletes the sink's temporary
+  EXPECT_EQ(slurp(out_), "previous result\n");
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_ / "out")) names.push_back(e.path().filename());
+  EXPECT_EQ(names, std::vector<std::string>{"result.csv"});
+}
+
+TEST_F(CsvNodes, SkipBadRowsCountsThemAndRunsOn) {
+  const auto in = file("in.csv", "t,x\n0,1\n1,2\n2,3,4\n3,x1\n4,5\n");
+  Graph g = build(R"(nodes:
+  src: {type: csv_source, params: {path: )" +
+                  in +
+                  R"(, skip_bad_rows: true, outputs: {x: {type: scalar, columns: [x]}}}}
+  out: {type: csv_sink, params: {path: )" +
+                  out_ + R"(, inputs: [x]}}
+connections:
+  - src.x -> out.x
+)");
+  const RunSummary s = g.run();
+  EXPECT_EQ(output(), (std::vector<std::vector<double>>{{0, 1}, {1, 2}, {4, 5}}));
+  EXPECT_EQ(report_count(s, "src", "malformed rows skipped"), 2);
+}
+
+TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
+  const auto in = file("in.csv", "t,ax,ay\n0,1,2\n");
+  const auto expect_error = [&](const std::string& outputs, int line, const std::string& fragment) {
+    try {
+      Graph g =
+          build("nodes:\n  src:\n    type: csv_source\n    params:\n      path: " + in +
+                "\n      outputs:\n" + outputs + "  out: {type: csv_sink, params: {path: " + out_ +
+                ", inputs: [a]}}\nconnections:\n  - src.a -> out.a\n");
+      g.run();
+      FAIL() << "no error; expected: " << fragment;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.where().line, line) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  // Line 7 is the first output entry.
+  expect_error("        a: {type: vector3, columns: [ax, ay]}\n", 7,
+               "type 'vector3' has 3 components but 2 columns are given");
+  expect_error("        a: {type: vector9, columns: [ax]}\n", 7, "unknown port type 'vector9'");
+  expect_error("        a:\n          type: vector<2>\n          columns: [ax, gz]\n", 9,
+               "column 'gz' is not in the header of " + in + " (t, ax, ay)");
+  expect_error("        a: {type: scalar, columns: [ax], scal: 2}\n", 7, "unknown parameter");
+  EXPECT_FALSE(fs::exists(out_));
+}
+
+}  // namespace
+}  // namespace fusegraph
