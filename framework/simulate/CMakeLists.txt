@@ -1,0 +1,20 @@
+# The biped IMU simulator (ALGORITHM §8.1) and `fusegraph simulate`.
+add_library(simulate STATIC
+  src/signals.cc
+  src/trajectory.cc
+  src/walking.cc
+  src/calibration_session.cc
+  src/imu_synthesizer.cc
+  src/scenario.cc
+  src/simulate_files.cc
+)
+add_library(fusegraph::simulate ALIAS simulate)
+target_include_directories(simulate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(simulate PUBLIC framework)
+target_compile_options(simulate PRIVATE ${FUSEGRAPH_WARNINGS})
+
+# The subcommand, linked into the `fusegraph` binary by framework/cli.
+add_library(simulate_cli STATIC cli_simulate.cc)
+target_link_libraries(simulate_cli PUBLIC simulate CLI11::CLI11)
+target_include_directories(simulate_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli)
+target_compile_options(simulate_cli PRIVATE ${FUSEGRAPH_WARNINGS})

@@ -1,0 +1,38 @@
+// `fusegraph simulate SCENARIO.yaml [--out DIR] [--seed N]`: synthetic biped IMU logs with ground
+// truth (ALGORITHM §8.1; file formats in fusegraph/sim/scenario.hpp).
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "fusegraph/sim/scenario.hpp"
+
+namespace fusegraph::cli {
+
+void add_simulate_command(CLI::App& app, int& status) {
+  auto* cmd = app.add_subcommand("simulate", "synthetic biped IMU logs with ground truth");
+  auto scenario_path = std::make_shared<std::string>();
+  auto out_dir = std::make_shared<std::string>(".");
+  auto seed = std::make_shared<std::optional<std::uint64_t>>();
+  cmd->add_option("scenario", *scenario_path, "scenario YAML (configs/scenarios/)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", *out_dir, "output folder (created if missing)");
+  cmd->add_option("--seed", *seed, "random seed (overrides the scenario's)");
+  cmd->callback([=, &status] {
+    sim::Scenario scenario = sim::load_scenario(*scenario_path);
+    if (seed->has_value()) scenario.seed = **seed;
+    const sim::SimulationResult r = sim::simulate_to_files(scenario, *out_dir);
+    std::printf("%s: %lld samples, %.1f s at %g Hz, seed %llu, layout %s\n", scenario.name.c_str(),
+                static_cast<long long>(r.samples), r.duration, scenario.errors.sample_rate,
+                static_cast<unsigned long long>(scenario.seed), scenario.channels.layout.c_str());
+    std::printf("  quasi-static fraction %.3f, temperature %.1f..%.1f °C\n",
+                r.quasi_static_fraction, r.temperature_min, r.temperature_max);
+    std::printf("  raw log      %s\n  ground truth %s\n  channels     %s\n", r.raw_path.c_str(),
+                r.truth_path.c_str(), r.calibration_path.c_str());
+    status = 0;
+  });
+}
+
+}  // namespace fusegraph::cli
