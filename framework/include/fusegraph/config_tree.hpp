@@ -27,6 +27,7 @@ struct Location {
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(const Location& where, std::string key, const std::string& message);
+  ~ConfigError() override;
   const Location& where() const { return where_; }
   const std::string& key() const { return key_; }
 
@@ -39,9 +40,9 @@ class ConfigError : public std::runtime_error {
 struct ConfigNode {
   enum class Kind { kNull, kScalar, kSequence, kMap };
   Kind kind = Kind::kNull;
-  std::string scalar;                      // kScalar: the text as written
-  bool quoted = false;                     // kScalar: written in quotes (so it is a string)
-  std::vector<std::shared_ptr<ConfigNode>> items;                         // kSequence
+  std::string scalar;                              // kScalar: the text as written
+  bool quoted = false;                             // kScalar: written in quotes (so it is a string)
+  std::vector<std::shared_ptr<ConfigNode>> items;  // kSequence
   std::vector<std::pair<std::string, std::shared_ptr<ConfigNode>>> map;  // kMap, in file order
   Location where;
 

@@ -55,12 +55,20 @@ class Ports {
     std::string description;
     InputPortBase* input = nullptr;
     OutputPortBase* output = nullptr;
-    int fixed_dim = 0;  // N of the handle (-1 = Eigen::Dynamic)
+    int fixed_dim = 0;      // N of the handle (-1 = Eigen::Dynamic)
+    bool optional = false;  // an input that may be left unconnected (reads valid = false)
   };
 
   template <int N>
   void input(std::string name, const PortType& type, InputPort<N>& port, std::string description) {
     add(std::move(name), type, &port, nullptr, N, std::move(description));
+  }
+  /// An input that may stay unconnected; it then always reads valid = false.
+  template <int N>
+  void optional_input(std::string name, const PortType& type, InputPort<N>& port,
+                      std::string description) {
+    add(std::move(name), type, &port, nullptr, N, std::move(description));
+    inputs_.back().optional = true;
   }
   template <int N>
   void output(std::string name, const PortType& type, OutputPort<N>& port,
@@ -110,7 +118,7 @@ class Node {
   const std::string& name() const { return name_; }
 
  private:
-  friend class Graph;
+  friend struct detail::GraphAccess;
   std::string name_;
 };
 

@@ -3,9 +3,9 @@
 // A node reads each parameter once, in `configure`, naming its default, unit and description:
 //
 //   kappa_ = p.number("kappa", 3.0, "acceptance gate in standard deviations", Check::positive());
-//   sigma_qs_ = p.number("sigma_qs", 0.1, "tolerated micro-acceleration", Check::positive(), "m/s²");
-//   path_ = p.path("path", "CSV file to read");                    // required, relative to config
-//   Eigen::MatrixXd q = p.matrix("Q", "process noise", {.spd = true});
+//   sigma_qs_ = p.number("sigma_qs", 0.1, "tolerated micro-acceleration", Check::positive(),
+//   "m/s²"); path_ = p.path("path", "CSV file to read");                    // required, relative
+//   to config Eigen::MatrixXd q = p.matrix("Q", "process noise", {.spd = true});
 //
 // After `configure`, any key the node did not read is an error ("unknown parameter"), as is a
 // wrong type or a value that fails its check; every error names the YAML file, line and key.
@@ -32,7 +32,9 @@ struct Check {
   bool min_exclusive = false;
   bool max_exclusive = false;
   static Check positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Check nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static Check nonnegative() {
+    return {0.0, std::numeric_limits<double>::infinity(), false, false};
+  }
   static Check at_least(double v) { return {v, std::numeric_limits<double>::infinity()}; }
   static Check range(double lo, double hi) { return {lo, hi}; }
   static Check fraction() { return {0.0, 1.0}; }
@@ -116,8 +118,10 @@ class Params {
   const std::vector<ParamDoc>& docs() const;
   const std::string& base_dir() const;
 
- private:
+  /// Implementation detail (defined in params.cc).
   struct State;
+
+ private:
   explicit Params(std::shared_ptr<State> state);
   ConfigPtr find(std::string_view key) const;
   std::shared_ptr<State> state_;

@@ -34,30 +34,40 @@ struct NodeEntry {
   void (*destroy)(Node*);
 };
 
-/// What a plugin says about itself. Plain C layout: the first field is always the ABI version,
+/// How a translation unit was compiled: everything that must match between a plugin and the
+/// framework for objects to cross the boundary safely. Plain C layout; abi_version comes first,
 /// so even a mismatched library can be diagnosed without reading further.
-struct PluginManifest {
+struct BuildInfo {
   std::uint32_t abi_version;
   const char* framework_version;
   std::uint32_t sizeof_node, alignof_node;
   std::uint32_t sizeof_ports, sizeof_params, sizeof_port_value, sizeof_string;
   int eigen_world, eigen_major, eigen_minor;
   int eigen_max_align_bytes;
+};
+
+/// What a plugin says about itself. The build info is that of the plugin's own sources (each
+/// FUSEGRAPH_REGISTER_NODE records the flags of the file it is in), not of a prebuilt helper.
+struct PluginManifest {
+  BuildInfo build;
   std::uint32_t entry_count;
   const NodeEntry* entries;
 };
 
-/// The manifest values this translation unit was compiled with.
-#define FUSEGRAPH_MANIFEST_CHECKS                                                           \
-  FUSEGRAPH_ABI_VERSION, FUSEGRAPH_VERSION, sizeof(::fusegraph::Node),                       \
-      alignof(::fusegraph::Node), sizeof(::fusegraph::Ports), sizeof(::fusegraph::Params),   \
-      sizeof(::fusegraph::PortValue), sizeof(std::string), EIGEN_WORLD_VERSION,             \
-      EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, EIGEN_MAX_ALIGN_BYTES
+/// The build info of the translation unit this expands in.
+#define FUSEGRAPH_BUILD_INFO                                                                 \
+  ::fusegraph::BuildInfo {                                                                   \
+    FUSEGRAPH_ABI_VERSION, FUSEGRAPH_VERSION, sizeof(::fusegraph::Node),                     \
+        alignof(::fusegraph::Node), sizeof(::fusegraph::Ports), sizeof(::fusegraph::Params), \
+        sizeof(::fusegraph::PortValue), sizeof(std::string), EIGEN_WORLD_VERSION,            \
+        EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, EIGEN_MAX_ALIGN_BYTES                      \
+  }
 
 namespace detail {
 /// Adds an entry to this library's own list (each plugin module has its own copy).
 struct Registrar {
-  Registrar(const char* type, const char* description, Node* (*create)(), void (*destroy)(Node*));
+  Registrar(const char* type, const char* description, Node* (*create)(), void (*destroy)(Node*),
+            const BuildInfo& build);
 };
 /// The manifest of this module (or of the executable, when plugins are linked statically).
 const PluginManifest* local_manifest();
@@ -73,8 +83,7 @@ typedef const fusegraph::PluginManifest* (*fusegraph_manifest_fn)();
 #define FUSEGRAPH_CONCAT(a, b) FUSEGRAPH_CONCAT_INNER(a, b)
 
 /// Registers node class `Class` under `type_name` with a one-line description.
-#define FUSEGRAPH_REGISTER_NODE(Class, type_name, description)                              \
-  static const ::fusegraph::detail::Registrar FUSEGRAPH_CONCAT(fusegraph_registrar_,        \
-                                                               __LINE__)(                   \
-      type_name, description, []() -> ::fusegraph::Node* { return new Class(); },           \
-      [](::fusegraph::Node* n) { delete n; })
+#define FUSEGRAPH_REGISTER_NODE(Class, type_name, description)                                  \
+  static const ::fusegraph::detail::Registrar FUSEGRAPH_CONCAT(fusegraph_registrar_, __LINE__)( \
+      type_name, description, []() -> ::fusegraph::Node* { return new Class(); },               \
+      [](::fusegraph::Node* n) { delete n; }, FUSEGRAPH_BUILD_INFO)

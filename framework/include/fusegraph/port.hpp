@@ -67,6 +67,8 @@ struct PortValue {
 namespace detail {
 /// The value an input reads before it is connected: invalid, zero-size.
 const PortValue* unconnected_value();
+/// The graph builder's access to port and node internals (framework/src/graph_impl.hpp).
+struct GraphAccess;
 }  // namespace detail
 
 /// Base of InputPort<N>; the graph binds it to the upstream output's storage.
@@ -81,7 +83,7 @@ class InputPortBase {
   bool connected() const { return value_ != detail::unconnected_value(); }
 
  protected:
-  friend class Graph;
+  friend struct detail::GraphAccess;
   const PortValue* value_ = detail::unconnected_value();
   PortType type_;
 };
@@ -112,8 +114,7 @@ class OutputPortBase {
   const PortValue& storage() const { return value_; }
 
  protected:
-  friend class Graph;
-  friend class Ports;
+  friend struct detail::GraphAccess;
   PortValue value_;
 };
 

@@ -1,0 +1,15 @@
+# The `fusegraph` command line tool.
+add_executable(fusegraph main.cc cmd_run.cc cmd_graph.cc cmd_plugins.cc)
+target_link_libraries(fusegraph PRIVATE framework CLI11::CLI11)
+target_compile_options(fusegraph PRIVATE ${FUSEGRAPH_WARNINGS})
+target_include_directories(fusegraph PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Subcommands that live in other libraries join when those are built.
+foreach(_sub calibrate simulate evaluate compare)
+  if(TARGET ${_sub}_cli)
+    string(TOUPPER ${_sub} _SUB)
+    target_link_libraries(fusegraph PRIVATE ${_sub}_cli)
+    target_compile_definitions(fusegraph PRIVATE FUSEGRAPH_HAVE_${_SUB})
+  endif()
+endforeach()
+set_target_properties(fusegraph PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS fusegraph EXPORT fusegraphTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

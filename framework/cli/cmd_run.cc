@@ -1,0 +1,34 @@
+// `fusegraph run CONFIG [--set node.param=value]...`
+#include <cstdio>
+
+#include "commands.hpp"
+#include "fusegraph/graph.hpp"
+
+namespace fusegraph::cli {
+
+void add_run_command(CLI::App& app, int& status) {
+  auto* cmd = app.add_subcommand("run", "run a pipeline and print a summary");
+  auto config = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("config", *config, "pipeline YAML")->required();
+  cmd->add_option("--set", *overrides, "override a parameter: node.param=value (repeatable)");
+  cmd->add_flag("-q,--quiet", *quiet, "print nothing on success");
+  cmd->callback([=, &status] {
+    GraphOptions options;
+    options.overrides = *overrides;
+    Graph graph = Graph::from_file(*config, options);
+    std::function<void(double)> progress;
+    if (show_progress()) {
+      progress = [](double f) {
+        if (f >= 0) std::fprintf(stderr, "\r%5.1f %%", 100.0 * f);
+      };
+    }
+    const RunSummary summary = graph.run(progress);
+    if (progress) std::fprintf(stderr, "\r        \r");
+    if (!*quiet) std::printf("%s", summary.to_string().c_str());
+    status = 0;
+  });
+}
+
+}  // namespace fusegraph::cli

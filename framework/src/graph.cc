@@ -1,0 +1,156 @@
+// Running a built graph: the scheduler (one pass per clock sample) and the textual views.
+#include <cstdio>
+#include <sstream>
+
+#include "graph_impl.hpp"
+
+namespace fusegraph {
+
+Graph::Graph(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Graph::Graph(Graph&&) noexcept = default;
+Graph& Graph::operator=(Graph&&) noexcept = default;
+Graph::~Graph() = default;
+
+void Graph::start() {
+  for (auto& n : impl_->nodes) n.node->start();
+  impl_->index = 0;
+  impl_->started = true;
+  impl_->t0 = std::chrono::steady_clock::now();
+}
+
+bool Graph::step() {
+  Impl& g = *impl_;
+  Tick tick{g.index, 0.0};
+  if (!g.nodes[g.clock].node->advance(&tick.time)) return false;
+  for (Node* n : g.stepped) n->step(tick);
+  for (Node* n : g.latched) n->latch();
+  ++g.index;
+  return true;
+}
+
+void Graph::finish() {
+  for (auto& n : impl_->nodes) n.node->finish();
+  impl_->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->t0).count();
+}
+
+void Graph::reset() {
+  for (auto& n : impl_->nodes) n.node->reset();
+  impl_->index = 0;
+}
+
+RunSummary Graph::run(const std::function<void(double)>& progress) {
+  start();
+  Node* clock = impl_->nodes[impl_->clock].node.get();
+  if (progress) progress(clock->progress());
+  while (step()) {
+    if (progress && (impl_->index & 0xFFFF) == 0) progress(clock->progress());
+  }
+  finish();
+  if (progress) progress(1.0);
+  return summary();
+}
+
+RunSummary Graph::summary() const {
+  RunSummary s;
+  s.samples = impl_->index;
+  s.seconds = impl_->seconds;
+  for (const auto& n : impl_->nodes) {
+    Report r;
+    n.node->report(r);
+    if (!r.lines().empty()) s.reports.push_back({n.name, std::move(r)});
+  }
+  return s;
+}
+
+std::string RunSummary::to_string() const {
+  std::ostringstream os;
+  os << samples << " samples in " << seconds << " s";
+  if (seconds > 0) os << " (" << static_cast<long long>(samples / seconds) << " samples/s)";
+  os << "\n";
+  for (const auto& r : reports) {
+    for (const auto& l : r.report.lines()) {
+      os << "  " << r.node << ": " << l.name << " " << l.count;
+      if (!l.note.empty()) os << " (" << l.note << ")";
+      os << "\n";
+    }
+  }
+  return os.str();
+}
+
+Node* Graph::node(std::string_view name) const {
+  for (const auto& n : impl_->nodes) {
+    if (n.name == name) return n.node.get();
+  }
+  return nullptr;
+}
+
+std::string Graph::node_type(std::string_view name) const {
+  for (const auto& n : impl_->nodes) {
+    if (n.name == name) return n.type;
+  }
+  return {};
+}
+
+std::vector<std::string> Graph::order() const {
+  std::vector<std::string> out{impl_->nodes[impl_->clock].name};
+  for (size_t i : impl_->order) out.push_back(impl_->nodes[i].name);
+  return out;
+}
+
+namespace {
+std::string type_text(const PortType& t) {
+  return t.is_any() ? std::string("any")
+                    : t.name + (t.name.find('<') == std::string::npos && t.dim != 1 && t.dim != 3
+                                    ? "[" + std::to_string(t.dim) + "]"
+                                    : "");
+}
+}  // namespace
+
+std::string Graph::describe() const {
+  const Impl& g = *impl_;
+  std::ostringstream os;
+  os << "nodes, in execution order:\n";
+  for (const auto& name : order()) {
+    for (const auto& n : g.nodes) {
+      if (n.name != name) continue;
+      os << "  " << n.name << " (" << n.type << ")\n";
+      for (const auto& p : n.ports.inputs()) {
+        os << "    in  " << p.name << ": " << type_text(p.input->type()) << "\n";
+      }
+      for (const auto& p : n.ports.outputs()) {
+        os << "    out " << p.name << ": " << type_text(p.type) << "\n";
+      }
+    }
+  }
+  os << "connections:\n";
+  for (const auto& c : g.connections) {
+    const auto& a = g.nodes[c.from_node];
+    const auto& b = g.nodes[c.to_node];
+    os << "  " << a.name << "." << a.ports.outputs()[c.from_port].name << " -> " << b.name << "."
+       << b.ports.inputs()[c.to_port].name << "\n";
+  }
+  return os.str();
+}
+
+std::string Graph::dot() const {
+  const Impl& g = *impl_;
+  std::ostringstream os;
+  os << "digraph fusegraph {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  for (const auto& n : g.nodes) {
+    os << "  \"" << n.name << "\" [label=\"" << n.name << "\\n(" << n.type << ")\"";
+    if (!n.node->feedthrough()) os << ", style=dashed";
+    os << "];\n";
+  }
+  for (const auto& c : g.connections) {
+    const auto& a = g.nodes[c.from_node];
+    const auto& b = g.nodes[c.to_node];
+    os << "  \"" << a.name << "\" -> \"" << b.name << "\" [label=\""
+       << a.ports.outputs()[c.from_port].name << " → " << b.ports.inputs()[c.to_port].name
+       << "\"];\n";
+  }
+  os << "}\n";
+  return os.str();
+}
+
+}  // namespace fusegraph

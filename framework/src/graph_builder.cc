@@ -1,0 +1,396 @@
+// Building a graph from its config: nodes, parameters, connections, checks, execution order.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "graph_impl.hpp"
+
+namespace fusegraph {
+namespace {
+
+ConfigPtr parse_override_value(const std::string& text, const std::string& label) {
+  ConfigPtr v = parse_yaml(text, label);
+  if (v->kind == ConfigNode::Kind::kNull && text.empty()) {
+    v->kind = ConfigNode::Kind::kScalar;  // `--set a.b=` sets an empty string
+  }
+  auto relabel = [&](auto&& self, const ConfigPtr& n) -> void {
+    n->where = {label, 0, 0};
+    for (auto& i : n->items) self(self, i);
+    for (auto& [k, c] : n->map) self(self, c);
+  };
+  relabel(relabel, v);
+  return v;
+}
+
+// "a.out -> b.in" → {a, out, b, in}; false if malformed.
+bool split_connection(const std::string& s, std::string part[4]) {
+  const auto arrow = s.find("->");
+  if (arrow == std::string::npos) return false;
+  auto trim = [](std::string x) {
+    const auto b = x.find_first_not_of(" \t");
+    const auto e = x.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : x.substr(b, e - b + 1);
+  };
+  const std::string lhs = trim(s.substr(0, arrow));
+  const std::string rhs = trim(s.substr(arrow + 2));
+  const auto d1 = lhs.find('.');
+  const auto d2 = rhs.find('.');
+  if (d1 == std::string::npos || d2 == std::string::npos) return false;
+  part[0] = lhs.substr(0, d1);
+  part[1] = lhs.substr(d1 + 1);
+  part[2] = rhs.substr(0, d2);
+  part[3] = rhs.substr(d2 + 1);
+  for (int i = 0; i < 4; ++i) {
+    if (part[i].empty()) return false;
+  }
+  return true;
+}
+
+std::string port_list(const std::vector<Ports::Declared>& ports) {
+  std::string s;
+  for (const auto& p : ports) s += (s.empty() ? "" : ", ") + p.name;
+  return s.empty() ? "none" : s;
+}
+
+std::string type_label(const PortType& t) {
+  return t.name + " (dimension " + std::to_string(t.dim) + ")";
+}
+
+void expect_keys(const ConfigNode& map, const std::string& scope,
+                 const std::vector<std::string>& allowed) {
+  for (const auto& [k, v] : map.map) {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw ConfigError(v->where, scope.empty() ? k : scope + "." + k,
+                        "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+class Builder {
+ public:
+  Builder(ConfigPtr root, std::string base_dir, const GraphOptions& options)
+      : root_(std::move(root)), base_dir_(std::move(base_dir)), options_(options) {}
+
+  std::unique_ptr<Graph::Impl> build() {
+    if (root_->kind != ConfigNode::Kind::kMap) {
+      throw ConfigError(root_->where, "", "a pipeline config must be a map with 'nodes'");
+    }
+    expect_keys(*root_, "", {"plugin_path", "nodes", "connections", "description"});
+    load_plugins();
+    g_ = std::make_unique<Graph::Impl>();
+    create_nodes();
+    find_clock();
+    allocate_outputs();
+    connect();
+    check_inputs();
+    schedule();
+    return std::move(g_);
+  }
+
+ private:
+  void load_plugins() {
+    std::vector<std::string> dirs;
+    if (auto pp = root_->get("plugin_path")) {
+      std::vector<ConfigPtr> items;
+      if (pp->kind == ConfigNode::Kind::kScalar) {
+        items.push_back(pp);
+      } else if (pp->kind == ConfigNode::Kind::kSequence) {
+        items = pp->items;
+      } else if (pp->kind != ConfigNode::Kind::kNull) {
+        throw ConfigError(pp->where, "plugin_path", "expected a folder or a list of folders");
+      }
+      for (const auto& it : items) {
+        if (it->kind != ConfigNode::Kind::kScalar) {
+          throw ConfigError(it->where, "plugin_path", "expected a folder name");
+        }
+        std::filesystem::path p(it->scalar);
+        dirs.push_back(p.is_absolute() ? p.string()
+                                       : (std::filesystem::path(base_dir_) / p).string());
+      }
+    }
+    if (options_.registry) {
+      registry_ = options_.registry;
+      if (options_.scan_plugins) registry_->scan(Registry::search_path(dirs));
+    } else {
+      own_registry_.scan(Registry::search_path(dirs));
+      registry_ = &own_registry_;
+    }
+  }
+
+  void create_nodes() {
+    auto nodes = root_->get("nodes");
+    if (!nodes || nodes->kind != ConfigNode::Kind::kMap || nodes->map.empty()) {
+      throw ConfigError(nodes ? nodes->where : root_->where, "nodes",
+                        "expected a map of nodes (name: {type: ..., params: {...}})");
+    }
+    // Duplicate names are rejected by the YAML reader (duplicate key, with its line).
+    for (const auto& [name, spec] : nodes->map) {
+      const std::string scope = "nodes." + name;
+      if (name.find('.') != std::string::npos || name.find(' ') != std::string::npos) {
+        throw ConfigError(spec->where, scope, "a node name may not contain '.' or spaces");
+      }
+      if (spec->kind != ConfigNode::Kind::kMap) {
+        throw ConfigError(spec->where, scope, "expected {type: ..., params: {...}}");
+      }
+      expect_keys(*spec, scope, {"type", "params", "description"});
+      auto type = spec->get("type");
+      if (!type || type->kind != ConfigNode::Kind::kScalar) {
+        throw ConfigError(type ? type->where : spec->where, scope + ".type",
+                          "every node needs a type");
+      }
+      NodeRecord rec;
+      rec.name = name;
+      rec.type = type->scalar;
+      rec.where = spec->where;
+      try {
+        rec.node = registry_->create(rec.type);
+      } catch (const PluginError& e) {
+        throw ConfigError(type->where, scope + ".type", e.what());
+      }
+      detail::GraphAccess::set_name(*rec.node, name);
+      Params params(spec->get("params"), scope + ".params", base_dir_);
+      try {
+        rec.node->configure(params, rec.ports);
+      } catch (const ConfigError&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw ConfigError(spec->where, scope, e.what());
+      }
+      params.check_all_used();
+      g_->nodes.push_back(std::move(rec));
+    }
+  }
+
+  void allocate_outputs() {
+    size_t total = 0;
+    for (const auto& n : g_->nodes) {
+      for (const auto& p : n.ports.outputs()) total += static_cast<size_t>(p.type.dim);
+    }
+    g_->storage = std::make_unique<double[]>(std::max<size_t>(total, 1));
+    double* next = g_->storage.get();
+    for (auto& n : g_->nodes) {
+      for (const auto& p : n.ports.outputs()) {
+        PortValue& v = detail::GraphAccess::storage(*p.output);
+        v.data = next;
+        v.dim = p.type.dim;
+        v.valid = false;
+        next += p.type.dim;
+      }
+    }
+  }
+
+  size_t find_node(const std::string& name, const Location& where) const {
+    for (size_t i = 0; i < g_->nodes.size(); ++i) {
+      if (g_->nodes[i].name == name) return i;
+    }
+    throw ConfigError(where, "connections", "unknown node '" + name + "'");
+  }
+
+  void connect() {
+    auto conns = root_->get("connections");
+    if (!conns || conns->kind == ConfigNode::Kind::kNull) return;
+    if (conns->kind != ConfigNode::Kind::kSequence) {
+      throw ConfigError(conns->where, "connections", "expected a list of 'node.out -> node.in'");
+    }
+    for (const auto& item : conns->items) {
+      std::string part[4];
+      if (item->kind != ConfigNode::Kind::kScalar || !split_connection(item->scalar, part)) {
+        throw ConfigError(
+            item->where, "connections",
+            "expected 'node.output -> node.input', got '" +
+                (item->kind == ConfigNode::Kind::kScalar ? item->scalar : item->kind_name()) + "'");
+      }
+      Connection c{};
+      c.where = item->where;
+      c.from_node = find_node(part[0], c.where);
+      c.to_node = find_node(part[2], c.where);
+      NodeRecord& a = g_->nodes[c.from_node];
+      NodeRecord& b = g_->nodes[c.to_node];
+      const auto& outs = a.ports.outputs();
+      const auto& ins = b.ports.inputs();
+      auto o = std::find_if(outs.begin(), outs.end(), [&](auto& p) { return p.name == part[1]; });
+      if (o == outs.end()) {
+        throw ConfigError(c.where, "connections",
+                          "node '" + a.name + "' (" + a.type + ") has no output '" + part[1] +
+                              "' (outputs: " + port_list(outs) + ")");
+      }
+      auto i = std::find_if(ins.begin(), ins.end(), [&](auto& p) { return p.name == part[3]; });
+      if (i == ins.end()) {
+        throw ConfigError(c.where, "connections",
+                          "node '" + b.name + "' (" + b.type + ") has no input '" + part[3] +
+                              "' (inputs: " + port_list(ins) + ")");
+      }
+      if (!i->type.is_any() && !(i->type == o->type)) {
+        throw ConfigError(c.where, "connections",
+                          "type mismatch: " + a.name + "." + o->name + " is " +
+                              type_label(o->type) + " but " + b.name + "." + i->name + " takes " +
+                              type_label(i->type));
+      }
+      if (i->type.is_any() && i->fixed_dim != Eigen::Dynamic && i->fixed_dim != o->type.dim) {
+        throw ConfigError(c.where, "connections",
+                          "dimension mismatch: " + b.name + "." + i->name + " takes dimension " +
+                              std::to_string(i->fixed_dim));
+      }
+      c.from_port = static_cast<size_t>(o - outs.begin());
+      c.to_port = static_cast<size_t>(i - ins.begin());
+      for (const auto& prev : g_->connections) {
+        if (prev.to_node == c.to_node && prev.to_port == c.to_port) {
+          throw ConfigError(c.where, "connections",
+                            "two writers into " + b.name + "." + i->name + " (the first at line " +
+                                std::to_string(prev.where.line) + ")");
+        }
+      }
+      detail::GraphAccess::bind(*i->input, &detail::GraphAccess::storage(*o->output), o->type);
+      g_->connections.push_back(c);
+    }
+  }
+
+  void check_inputs() {
+    for (const auto& n : g_->nodes) {
+      for (const auto& p : n.ports.inputs()) {
+        if (!p.optional && !p.input->connected()) {
+          throw ConfigError(n.where, "nodes." + n.name,
+                            "input '" + p.name + "' (" + type_label(p.type) + ") is not connected");
+        }
+        if (!p.input->connected()) detail::GraphAccess::set_type(*p.input, p.type);
+      }
+    }
+  }
+
+  // The clock is the first source in file order.
+  void find_clock() {
+    for (size_t i = 0; i < g_->nodes.size(); ++i) {
+      if (g_->nodes[i].node->is_source()) {
+        g_->clock = i;
+        return;
+      }
+    }
+    throw ConfigError(root_->get("nodes")->where, "nodes",
+                      "the graph has no source node (e.g. csv_source) to drive it");
+  }
+
+  void schedule() {
+    const size_t n = g_->nodes.size();
+    // Kahn's algorithm; edges into a non-feedthrough node do not order it (it latches later).
+    std::vector<std::vector<size_t>> succ(n);
+    std::vector<int> indegree(n, 0);
+    for (const auto& c : g_->connections) {
+      if (!g_->nodes[c.to_node].node->feedthrough()) continue;
+      succ[c.from_node].push_back(c.to_node);
+      ++indegree[c.to_node];
+    }
+    std::vector<bool> done(n, false);
+    std::vector<size_t> order;
+    while (order.size() < n) {
+      size_t pick = n;
+      for (size_t i = 0; i < n; ++i) {  // lowest file index first: deterministic, readable order
+        if (!done[i] && indegree[i] == 0) {
+          pick = i;
+          break;
+        }
+      }
+      if (pick == n) break;
+      done[pick] = true;
+      order.push_back(pick);
+      for (size_t s : succ[pick]) --indegree[s];
+    }
+    if (order.size() < n) {
+      std::string members;
+      const Location* where = nullptr;
+      for (size_t i = 0; i < n; ++i) {
+        if (!done[i]) members += (members.empty() ? "" : ", ") + g_->nodes[i].name;
+      }
+      for (const auto& c : g_->connections) {
+        if (!done[c.from_node] && !done[c.to_node] && g_->nodes[c.to_node].node->feedthrough()) {
+          where = &c.where;
+          break;
+        }
+      }
+      throw ConfigError(
+          where ? *where : root_->where, "connections",
+          "cycle between nodes " + members + " (insert a 'delay' node to feed a value back)");
+    }
+    for (size_t i : order) {
+      if (i == g_->clock) continue;
+      g_->order.push_back(i);
+      g_->stepped.push_back(g_->nodes[i].node.get());
+    }
+    for (auto& rec : g_->nodes) {
+      if (!rec.node->feedthrough()) g_->latched.push_back(rec.node.get());
+    }
+  }
+
+  ConfigPtr root_;
+  std::string base_dir_;
+  const GraphOptions& options_;
+  Registry own_registry_;
+  Registry* registry_ = nullptr;
+  std::unique_ptr<Graph::Impl> g_;
+};
+
+}  // namespace
+
+void apply_overrides(const ConfigPtr& root, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) {
+    const std::string label = "--set " + o;
+    const auto eq = o.find('=');
+    const std::string path = o.substr(0, eq);
+    const auto dot = path.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= path.size()) {
+      throw ConfigError({label, 0, 0}, "", "expected node.param=value");
+    }
+    const std::string node_name = path.substr(0, dot);
+    auto nodes = root->get("nodes");
+    auto spec = nodes ? nodes->get(node_name) : nullptr;
+    if (!spec || spec->kind != ConfigNode::Kind::kMap) {
+      throw ConfigError({label, 0, 0}, "", "no node named '" + node_name + "' in the config");
+    }
+    auto params = spec->get("params");
+    if (!params || params->kind == ConfigNode::Kind::kNull) {
+      params = std::make_shared<ConfigNode>();
+      params->kind = ConfigNode::Kind::kMap;
+      params->where = {label, 0, 0};
+      spec->set("params", params);
+    }
+    // Walk "a.b.c" under params, creating maps as needed.
+    std::string rest = path.substr(dot + 1);
+    ConfigPtr at = params;
+    for (;;) {
+      const auto d = rest.find('.');
+      const std::string key = rest.substr(0, d);
+      if (d == std::string::npos) {
+        at->set(key, parse_override_value(o.substr(eq + 1), label));
+        break;
+      }
+      auto next = at->get(key);
+      if (!next || next->kind != ConfigNode::Kind::kMap) {
+        next = std::make_shared<ConfigNode>();
+        next->kind = ConfigNode::Kind::kMap;
+        next->where = {label, 0, 0};
+        at->set(key, next);
+      }
+      at = next;
+      rest = rest.substr(d + 1);
+    }
+  }
+}
+
+Graph Graph::from_config(ConfigPtr root, const std::string& base_dir, const GraphOptions& options) {
+  apply_overrides(root, options.overrides);
+  return Graph(Builder(std::move(root), base_dir, options).build());
+}
+
+Graph Graph::from_yaml(const std::string& yaml, const std::string& name,
+                       const std::string& base_dir, const GraphOptions& options) {
+  return from_config(parse_yaml(yaml, name), base_dir, options);
+}
+
+Graph Graph::from_file(const std::string& path, const GraphOptions& options) {
+  const std::string dir = std::filesystem::absolute(path).parent_path().string();
+  return from_config(load_yaml_file(path), dir, options);
+}
+
+}  // namespace fusegraph

@@ -1,0 +1,463 @@
+#include "fusegraph/params.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace fusegraph {
+
+std::string Check::violation(double v) const {
+  auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return std::string(buf);
+  };
+  if (!std::isfinite(v)) return "must be a finite number";
+  if (min_exclusive ? !(v > min) : !(v >= min)) {
+    return std::string("must be ") + (min_exclusive ? "> " : ">= ") + num(min) + " (got " + num(v) +
+           ")";
+  }
+  if (max_exclusive ? !(v < max) : !(v <= max)) {
+    return std::string("must be ") + (max_exclusive ? "< " : "<= ") + num(max) + " (got " + num(v) +
+           ")";
+  }
+  return {};
+}
+
+struct Params::State {
+  ConfigPtr node;  // a map, or null
+  std::string scope;
+  std::string base_dir;
+  bool describing = false;
+  std::vector<std::string> used;
+  std::vector<ParamDoc> docs;
+  std::vector<std::shared_ptr<State>> children;
+  std::string doc_prefix;  // "columns." for children, to qualify their docs
+  State* root = nullptr;
+};
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+bool parse_double(const std::string& s, double* out) {
+  if (s == ".inf" || s == "inf" || s == "+.inf") {
+    *out = INFINITY;
+    return true;
+  }
+  if (s == "-.inf" || s == "-inf") {
+    *out = -INFINITY;
+    return true;
+  }
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (b != e && *b == '+') ++b;
+  auto [p, ec] = std::from_chars(b, e, *out);
+  return ec == std::errc() && p == e && b != e;
+}
+
+}  // namespace
+
+Params::Params(ConfigPtr node, std::string scope, std::string base_dir)
+    : state_(std::make_shared<State>()) {
+  state_->node = std::move(node);
+  state_->scope = std::move(scope);
+  state_->base_dir = std::move(base_dir);
+  state_->root = state_.get();
+  if (state_->node && state_->node->kind != ConfigNode::Kind::kMap &&
+      state_->node->kind != ConfigNode::Kind::kNull) {
+    throw ConfigError(
+        state_->node->where, state_->scope,
+        std::string("expected a map of parameters, got ") + state_->node->kind_name());
+  }
+}
+
+Params::Params(std::shared_ptr<State> state) : state_(std::move(state)) {}
+
+Params Params::describe() {
+  Params p(nullptr, "", "");
+  p.state_->describing = true;
+  return p;
+}
+
+bool Params::describing() const { return state_->describing; }
+const std::string& Params::base_dir() const { return state_->base_dir; }
+const std::vector<ParamDoc>& Params::docs() const { return state_->root->docs; }
+
+ConfigPtr Params::find(std::string_view key) const {
+  auto& used = state_->used;
+  if (std::find(used.begin(), used.end(), key) == used.end()) used.emplace_back(key);
+  if (!state_->node) return nullptr;
+  auto v = state_->node->get(key);
+  if (v && v->kind == ConfigNode::Kind::kNull) return nullptr;
+  return v;
+}
+
+bool Params::has(std::string_view key) const {
+  return state_->node && state_->node->get(key) != nullptr;
+}
+
+Location Params::where(std::string_view key) const {
+  if (state_->node) {
+    if (!key.empty()) {
+      if (auto v = state_->node->get(key)) return v->where;
+    }
+    return state_->node->where;
+  }
+  return {};
+}
+
+void Params::fail(std::string_view key, const std::string& message) const {
+  std::string k = state_->scope;
+  if (!key.empty()) k += (k.empty() ? "" : ".") + std::string(key);
+  throw ConfigError(where(key), k, message);
+}
+
+namespace {
+void record(Params::State* root, const std::string& prefix, ParamDoc doc) {
+  doc.key = prefix + doc.key;
+  for (const auto& d : root->docs) {
+    if (d.key == doc.key) return;
+  }
+  root->docs.push_back(std::move(doc));
+}
+}  // namespace
+
+// Implemented as a free helper to keep the getters short.
+static double as_number(const Params& p, const ConfigPtr& v, std::string_view key) {
+  if (v->kind != ConfigNode::Kind::kScalar) {
+    p.fail(key, std::string("expected a number, got ") + v->kind_name());
+  }
+  double d = 0;
+  if (v->quoted || !parse_double(v->scalar, &d)) {
+    p.fail(key, "expected a number, got \"" + v->scalar + "\"");
+  }
+  return d;
+}
+
+double Params::number(std::string_view key, double def, std::string_view description, Check check,
+                      std::string_view unit) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "number", number_text(def), std::string(unit), std::string(description),
+          false});
+  auto v = find(key);
+  if (!v) return def;
+  const double d = as_number(*this, v, key);
+  if (auto why = check.violation(d); !why.empty()) fail(key, why);
+  return d;
+}
+
+std::optional<double> Params::optional_number(std::string_view key, std::string_view description,
+                                              Check check, std::string_view unit) const {
+  record(
+      state_->root, state_->doc_prefix,
+      {std::string(key), "number", "(none)", std::string(unit), std::string(description), false});
+  auto v = find(key);
+  if (!v) return std::nullopt;
+  const double d = as_number(*this, v, key);
+  if (auto why = check.violation(d); !why.empty()) fail(key, why);
+  return d;
+}
+
+double Params::required_number(std::string_view key, std::string_view description, Check check,
+                               std::string_view unit) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "number", "", std::string(unit), std::string(description), true});
+  auto v = find(key);
+  if (!v) {
+    if (describing()) return 0.0;
+    fail(key, "required number is missing");
+  }
+  const double d = as_number(*this, v, key);
+  if (auto why = check.violation(d); !why.empty()) fail(key, why);
+  return d;
+}
+
+long Params::integer(std::string_view key, long def, std::string_view description, Check check,
+                     std::string_view unit) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "integer", std::to_string(def), std::string(unit),
+          std::string(description), false});
+  auto v = find(key);
+  if (!v) return def;
+  long out = 0;
+  if (v->kind != ConfigNode::Kind::kScalar) {
+    fail(key, std::string("expected an integer, got ") + v->kind_name());
+  }
+  const auto& s = v->scalar;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  if (v->quoted || ec != std::errc() || p != s.data() + s.size() || s.empty()) {
+    fail(key, "expected an integer, got \"" + s + "\"");
+  }
+  if (auto why = check.violation(static_cast<double>(out)); !why.empty()) fail(key, why);
+  return out;
+}
+
+bool Params::boolean(std::string_view key, bool def, std::string_view description) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "bool", def ? "true" : "false", "", std::string(description), false});
+  auto v = find(key);
+  if (!v) return def;
+  if (v->kind == ConfigNode::Kind::kScalar && !v->quoted) {
+    const auto& s = v->scalar;
+    if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "False" || s == "no" || s == "off") return false;
+  }
+  fail(key, "expected true or false, got \"" +
+                (v->kind == ConfigNode::Kind::kScalar ? v->scalar : std::string(v->kind_name())) +
+                "\"");
+}
+
+static const std::string& as_text(const Params& p, const ConfigPtr& v, std::string_view key) {
+  if (v->kind != ConfigNode::Kind::kScalar) {
+    p.fail(key, std::string("expected a string, got ") + v->kind_name());
+  }
+  return v->scalar;
+}
+
+std::string Params::text(std::string_view key, std::string_view def, std::string_view description,
+                         const std::vector<std::string>& choices) const {
+  std::string desc(description);
+  if (!choices.empty()) {
+    desc += " (one of:";
+    for (const auto& c : choices) desc += " " + c;
+    desc += ")";
+  }
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "string", std::string(def), "", desc, false});
+  auto v = find(key);
+  if (!v) return std::string(def);
+  const std::string& s = as_text(*this, v, key);
+  if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) {
+    std::string msg = "\"" + s + "\" is not one of:";
+    for (const auto& c : choices) msg += " " + c;
+    fail(key, msg);
+  }
+  return s;
+}
+
+std::string Params::required_text(std::string_view key, std::string_view description) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "string", "", "", std::string(description), true});
+  auto v = find(key);
+  if (!v) {
+    if (describing()) return {};
+    fail(key, "required string is missing");
+  }
+  return as_text(*this, v, key);
+}
+
+static std::string resolve(const std::string& base, const std::string& p) {
+  if (p.empty() || base.empty()) return p;
+  std::filesystem::path path(p);
+  if (path.is_absolute()) return p;
+  return (std::filesystem::path(base) / path).lexically_normal().string();
+}
+
+std::string Params::path(std::string_view key, std::string_view description) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "path", "", "", std::string(description), true});
+  auto v = find(key);
+  if (!v) {
+    if (describing()) return {};
+    fail(key, "required path is missing");
+  }
+  const std::string& s = as_text(*this, v, key);
+  if (s.empty()) fail(key, "path is empty");
+  return resolve(state_->base_dir, s);
+}
+
+std::string Params::optional_path(std::string_view key, std::string_view description) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "path", "(none)", "", std::string(description), false});
+  auto v = find(key);
+  if (!v) return {};
+  return resolve(state_->base_dir, as_text(*this, v, key));
+}
+
+std::vector<double> Params::numbers(std::string_view key, const std::vector<double>& def,
+                                    std::string_view description, Check check,
+                                    std::string_view unit) const {
+  std::string d = "[";
+  for (size_t i = 0; i < def.size(); ++i) d += (i ? ", " : "") + number_text(def[i]);
+  d += "]";
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "numbers", d, std::string(unit), std::string(description), false});
+  auto v = find(key);
+  if (!v) return def;
+  if (v->kind == ConfigNode::Kind::kScalar) {  // `k: 2` means `k: [2]`
+    const double x = as_number(*this, v, key);
+    if (auto why = check.violation(x); !why.empty()) fail(key, why);
+    return {x};
+  }
+  if (v->kind != ConfigNode::Kind::kSequence) {
+    fail(key, std::string("expected a list of numbers, got ") + v->kind_name());
+  }
+  std::vector<double> out;
+  for (const auto& item : v->items) {
+    const double x = as_number(*this, item, key);
+    if (auto why = check.violation(x); !why.empty()) fail(key, why);
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<std::string> Params::texts(std::string_view key, const std::vector<std::string>& def,
+                                       std::string_view description) const {
+  std::string d = "[";
+  for (size_t i = 0; i < def.size(); ++i) d += (i ? ", " : "") + def[i];
+  d += "]";
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "strings", d, "", std::string(description), false});
+  auto v = find(key);
+  if (!v) return def;
+  if (v->kind == ConfigNode::Kind::kScalar) return {v->scalar};
+  if (v->kind != ConfigNode::Kind::kSequence) {
+    fail(key, std::string("expected a list of strings, got ") + v->kind_name());
+  }
+  std::vector<std::string> out;
+  for (const auto& item : v->items) out.push_back(as_text(*this, item, key));
+  return out;
+}
+
+Eigen::MatrixXd Params::matrix(std::string_view key, std::string_view description,
+                               const MatrixCheck& check, const std::optional<Eigen::MatrixXd>& def,
+                               std::string_view unit) const {
+  std::string shape = "matrix";
+  if (check.rows > 0 && check.cols > 0) {
+    shape += " " + std::to_string(check.rows) + "x" + std::to_string(check.cols);
+  }
+  if (check.spd) shape += ", SPD";
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), shape, def ? "(given)" : "", std::string(unit),
+          std::string(description), !def.has_value()});
+  auto v = find(key);
+  if (!v) {
+    if (def) return *def;
+    if (describing()) return Eigen::MatrixXd();
+    fail(key, "required matrix is missing");
+  }
+  Eigen::MatrixXd m;
+  if (v->kind == ConfigNode::Kind::kScalar) {
+    const double s = as_number(*this, v, key);
+    const int n = check.rows > 0 ? check.rows : 1;
+    const bool square = check.square || check.symmetric || check.spd || check.spsd ||
+                        (check.rows > 0 && check.rows == check.cols);
+    m = square ? Eigen::MatrixXd(s * Eigen::MatrixXd::Identity(n, n))
+               : Eigen::MatrixXd::Constant(n, check.cols > 0 ? check.cols : 1, s);
+  } else if (v->kind == ConfigNode::Kind::kSequence) {
+    const auto& rows = v->items;
+    const bool nested = !rows.empty() && rows[0]->kind == ConfigNode::Kind::kSequence;
+    if (!nested) {
+      m.resize(static_cast<Eigen::Index>(rows.size()), 1);
+      for (size_t i = 0; i < rows.size(); ++i)
+        m(static_cast<Eigen::Index>(i), 0) = as_number(*this, rows[i], key);
+    } else {
+      const size_t cols = rows[0]->items.size();
+      m.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols));
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (rows[i]->kind != ConfigNode::Kind::kSequence || rows[i]->items.size() != cols) {
+          throw ConfigError(rows[i]->where, state_->scope + "." + std::string(key),
+                            "row " + std::to_string(i + 1) + " does not have " +
+                                std::to_string(cols) + " entries");
+        }
+        for (size_t j = 0; j < cols; ++j) {
+          m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+              as_number(*this, rows[i]->items[j], key);
+        }
+      }
+    }
+  } else {
+    fail(key, std::string("expected a matrix (list of rows), got ") + v->kind_name());
+  }
+  if (!m.allFinite()) fail(key, "matrix has a non-finite entry");
+  if ((check.rows > 0 && m.rows() != check.rows) || (check.cols > 0 && m.cols() != check.cols)) {
+    fail(key, "expected " + (check.rows > 0 ? std::to_string(check.rows) : "n") + "x" +
+                  (check.cols > 0 ? std::to_string(check.cols) : "m") + ", got " +
+                  std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  }
+  const bool needs_square = check.square || check.symmetric || check.spd || check.spsd;
+  if (needs_square && m.rows() != m.cols()) {
+    fail(key,
+         "matrix must be square, got " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  }
+  if (check.symmetric || check.spd || check.spsd) {
+    const double scale = std::max(1.0, m.cwiseAbs().maxCoeff());
+    if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
+      fail(key, "matrix is not symmetric");
+    }
+  }
+  if (check.spd) {
+    Eigen::LLT<Eigen::MatrixXd> llt(m);
+    if (llt.info() != Eigen::Success) fail(key, "matrix is not positive definite");
+  }
+  if (check.spsd) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
+    const double scale = std::max(1.0, m.cwiseAbs().maxCoeff());
+    if (es.eigenvalues().minCoeff() < -1e-12 * scale) {
+      fail(key, "matrix is not positive semi-definite");
+    }
+  }
+  return m;
+}
+
+Params Params::child(std::string_view key, std::string_view description) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "map", "{}", "", std::string(description), false});
+  auto v = find(key);
+  auto st = std::make_shared<State>();
+  st->node = v;
+  st->scope = state_->scope + (state_->scope.empty() ? "" : ".") + std::string(key);
+  st->base_dir = state_->base_dir;
+  st->describing = state_->describing;
+  st->doc_prefix = state_->doc_prefix + std::string(key) + ".";
+  st->root = state_->root;
+  if (v && v->kind != ConfigNode::Kind::kMap) {
+    fail(key, std::string("expected a map, got ") + v->kind_name());
+  }
+  state_->children.push_back(st);
+  return Params(st);
+}
+
+std::vector<std::string> Params::keys() const {
+  std::vector<std::string> out;
+  if (!state_->node) return out;
+  for (const auto& [k, v] : state_->node->map) {
+    out.push_back(k);
+    if (std::find(state_->used.begin(), state_->used.end(), k) == state_->used.end()) {
+      state_->used.push_back(k);
+    }
+  }
+  return out;
+}
+
+void Params::check_all_used() const {
+  if (state_->node) {
+    for (const auto& [k, v] : state_->node->map) {
+      if (std::find(state_->used.begin(), state_->used.end(), k) == state_->used.end()) {
+        std::string known;
+        for (const auto& d : state_->root->docs) {
+          if (d.key.rfind(state_->doc_prefix, 0) == 0 &&
+              d.key.find('.', state_->doc_prefix.size()) == std::string::npos) {
+            known += (known.empty() ? "" : ", ") + d.key.substr(state_->doc_prefix.size());
+          }
+        }
+        throw ConfigError(
+            v->where, state_->scope + "." + k,
+            "unknown parameter" + (known.empty() ? std::string(" (this node takes none)")
+                                                 : " (known: " + known + ")"));
+      }
+    }
+  }
+  for (const auto& c : state_->children) Params(c).check_all_used();
+}
+
+}  // namespace fusegraph

@@ -1,0 +1,1 @@
+fusegraph_add_plugin(basic SOURCES basic_nodes.cc)
