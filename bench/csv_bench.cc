@@ -3,7 +3,9 @@
 //
 // The input is generated once per process in the temporary folder: a time column and 14 sensor
 // channels. "typical" cells have 6 decimals (what loggers write, 8-10 characters); "full" cells
-// are 17-significant-digit round-trip text, the worst case for the number parser.
+// are 17-significant-digit round-trip text, the worst case for the number parser. The graph
+// benchmarks run the csv_source plugin (linked statically) as a pipeline's clock, alone and into
+// a csv_sink: the end-to-end `fusegraph run` cost of reading and writing a log.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "fusegraph/csv.hpp"
+#include "fusegraph/graph.hpp"
 
 namespace {
 
@@ -94,8 +97,55 @@ void BM_CsvWrite15Columns(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kRows);
 }
 
+/// csv_source (15 columns into five ports) as the clock of a graph, optionally → csv_sink.
+void graph_run(benchmark::State& state, bool with_sink) {
+  static fusegraph::Registry registry = [] {
+    fusegraph::Registry r;
+    r.add_static(fusegraph::detail::local_manifest());
+    return r;
+  }();
+  const std::string out = (std::filesystem::temp_directory_path() /
+                           ("fusegraph_csv_bench_graph_" + std::to_string(::getpid()) + ".csv"))
+                              .string();
+  std::string yaml = R"(nodes:
+  src:
+    type: csv_source
+    params:
+      path: )" + input(false, false) +
+                     R"(
+      outputs:
+        gyro: {type: vector3, columns: [c1, c2, c3]}
+        accel: {type: vector3, columns: [c4, c5, c6]}
+        mag: {type: vector3, columns: [c7, c8, c9]}
+        q: {type: quaternion, columns: [c10, c11, c12, c13]}
+        temp: {type: scalar, columns: [c14]}
+)";
+  if (with_sink) {
+    yaml += "  out: {type: csv_sink, params: {path: " + out +
+            ", inputs: [gyro, accel, mag, q, temp]}}\nconnections:\n";
+    for (const char* port : {"gyro", "accel", "mag", "q", "temp"}) {
+      yaml += std::string("  - src.") + port + " -> out." + port + "\n";
+    }
+  }
+  fusegraph::GraphOptions options;
+  options.registry = &registry;
+  options.scan_plugins = false;
+  std::int64_t samples = 0;
+  for (auto _ : state) {
+    fusegraph::Graph g = fusegraph::Graph::from_yaml(yaml, "bench.yaml", ".", options);
+    samples += g.run().samples;
+  }
+  std::filesystem::remove(out);
+  state.SetItemsProcessed(samples);
+}
+
+void BM_GraphCsvSource(benchmark::State& s) { graph_run(s, false); }
+void BM_GraphCsvSourceToSink(benchmark::State& s) { graph_run(s, true); }
+
 }  // namespace
 
+BENCHMARK(BM_GraphCsvSource)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GraphCsvSourceToSink)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvRead15Columns)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvRead15ColumnsGzip)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvRead15ColumnsFullPrecision)->Unit(benchmark::kMillisecond);

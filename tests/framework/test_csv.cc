@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -363,6 +364,56 @@ TEST_F(CsvTest, DoublesRoundTripExactly) {
                 std::bit_cast<std::uint64_t>(written[i][j]))
           << "row " << i << " col " << j << ": " << written[i][j];
     }
+  }
+}
+
+// The reader's exact fast path for short decimals must agree bit for bit with std::from_chars.
+TEST_F(CsvTest, ParsedNumbersEqualFromChars) {
+  std::mt19937_64 rng(7);
+  const auto digits = [&](int n) {
+    std::string d;
+    for (int i = 0; i < n; ++i) d += static_cast<char>('0' + rng() % 10);
+    return d;
+  };
+  std::vector<std::string> cells = {"0",
+                                    "-0",
+                                    "0.0",
+                                    "1.",
+                                    ".5",
+                                    "-.25",
+                                    "007.50",
+                                    "1e22",
+                                    "1e23",
+                                    "9007199254740992",
+                                    "9007199254740993",
+                                    "0.1e-22",
+                                    "123456789012345678901",
+                                    "1e-5",
+                                    "4.9406564584124654e-324",
+                                    "1.7976931348623157e308"};
+  for (int i = 0; i < 30000; ++i) {
+    std::string c = (rng() % 2) ? "-" : "";
+    c += digits(static_cast<int>(rng() % 12));
+    if (rng() % 3 != 0) c += "." + digits(static_cast<int>(1 + rng() % 12));
+    if (c.empty() || c == "-") c += "3";
+    if (rng() % 4 == 0) {
+      c += (rng() % 2) ? "e" : "E";
+      c += (rng() % 2) ? "-" : ((rng() % 2) ? "+" : "");
+      c += std::to_string(rng() % 40);
+    }
+    cells.push_back(c);
+  }
+  std::string text = "x\n";
+  for (const auto& c : cells) text += c + "\n";
+  CsvReader r(file("n.csv", text));
+  for (const auto& c : cells) {
+    ASSERT_TRUE(r.next()) << c;
+    double expected = 0.0;
+    const auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), expected);
+    ASSERT_EQ(ec, std::errc()) << c;
+    ASSERT_EQ(ptr, c.data() + c.size()) << c;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(r.value(0)), std::bit_cast<std::uint64_t>(expected))
+        << c << " read as " << r.value(0) << ", from_chars gives " << expected;
   }
 }
 
