@@ -1,0 +1,1 @@
+fusegraph_add_plugin(kalman_filter SOURCES kalman_filter_node.cc)
