@@ -1,0 +1,48 @@
+// Running mean and variance of a vector signal (Welford), for estimating noise levels and initial
+// states from a start-up rest period (ALGORITHM §5.4/§5.5 "Initialisation", §13.1 "noise levels
+// from the sensor, not from §5.7"). Used by the filters' `init_from_rest_s` option.
+//
+//   RestStatistics<3> acc;
+//   acc.add(a);                 // per sample, no allocation; non-finite samples are ignored
+//   acc.mean(); acc.variance(); // per-component sample variance (n − 1 in the denominator)
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace fusegraph {
+
+template <int N>
+class RestStatistics {
+ public:
+  using Vector = Eigen::Matrix<double, N, 1>;
+
+  void clear() {
+    count_ = 0;
+    mean_.setZero();
+    m2_.setZero();
+  }
+  /// Adds a sample; returns false (and ignores it) if it is not finite.
+  bool add(const Vector& x) {
+    if (!x.allFinite()) return false;
+    ++count_;
+    const Vector delta = x - mean_;
+    mean_ += delta / static_cast<double>(count_);
+    m2_ += delta.cwiseProduct(x - mean_);
+    return true;
+  }
+  std::int64_t count() const { return count_; }
+  const Vector& mean() const { return mean_; }
+  /// Per-component sample variance; zero with fewer than two samples.
+  Vector variance() const {
+    if (count_ < 2) return Vector::Zero();
+    return m2_ / static_cast<double>(count_ - 1);
+  }
+
+ private:
+  std::int64_t count_ = 0;
+  Vector mean_ = Vector::Zero();
+  Vector m2_ = Vector::Zero();
+};
+
+}  // namespace fusegraph

@@ -1,0 +1,1 @@
+fusegraph_add_plugin(adaptive_window SOURCES adaptive_window_node.cc)

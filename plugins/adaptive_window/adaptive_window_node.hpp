@@ -1,0 +1,47 @@
+// Node `adaptive_window`: the FOAW velocity estimator of ALGORITHM §4.2 on the accelerometer tilt,
+// with the validity switch γ_aew (§4.2, §5.2). Math: fusegraph/foaw.hpp (O(N) per sample).
+//
+// Inputs:   accel  vector3    m/s² (param input: accel, default) — tilt θ_a from §1.3
+//        or tilt   vector<2>  rad, [θ_a1, θ_a2] (param input: tilt)
+//           qri    flag       optional; QRI = 0 clears the buffer (§4.2 "Buffer rule")
+// Outputs:  rate       vector<2>  θ̇_aw, rad/s (slope over the common window n = min(n_1, n_2))
+//           window     scalar     n, samples (0: no estimate)
+//           gamma_aew  flag       n ≥ n_min and ‖θ̇_aw‖∞ ≤ ω_max
+// A missing or non-finite input sample counts as QRI = 0 (buffer cleared) and is counted.
+// Roll is unwrapped across ±π inside the buffer. Parameters: see README.md.
+#pragma once
+
+#include <cstdint>
+
+#include "fusegraph/foaw.hpp"
+#include "fusegraph/node.hpp"
+#include "fusegraph/rest_statistics.hpp"
+
+namespace fusegraph::hybrid {
+
+class AdaptiveWindowNode final : public Node {
+ public:
+  void configure(const Params& p, Ports& ports) override;
+  void start() override;
+  void reset() override { start(); }
+  void step(const Tick& tick) override;
+  void report(Report& r) const override;
+
+ private:
+  bool from_accel_ = true;
+  FoawOptions<2> options_;
+  FoawRing<2> ring_;
+  int n_min_ = 25;
+  double omega_max_ = 1.0;
+  int init_rest_ = 0;
+  RestStatistics<2> rest_;
+  Eigen::Vector2d last_ = Eigen::Vector2d::Zero();
+  std::int64_t samples_ = 0, valid_ = 0, missing_ = 0;
+  InputPort<3> accel_in_;
+  InputPort<2> tilt_in_;
+  InputPort<1> qri_in_;
+  OutputPort<2> rate_out_;
+  OutputPort<1> window_out_, gamma_out_;
+};
+
+}  // namespace fusegraph::hybrid

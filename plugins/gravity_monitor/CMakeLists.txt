@@ -1,0 +1,1 @@
+fusegraph_add_plugin(gravity_monitor SOURCES gravity_monitor.cc gravity_monitor_node.cc)

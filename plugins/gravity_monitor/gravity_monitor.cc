@@ -1,0 +1,133 @@
+// F1 gravity monitor, ALGORITHM §5.3 (see gravity_monitor.hpp for the equations).
+#include "gravity_monitor.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace fusegraph::hybrid {
+
+void GravityMonitor::reset() {
+  out_ = GravityMonitorOutput{};
+  g_hat_ = config_.gravity;
+  p_g_ = config_.p0;
+  out_.g_hat = g_hat_;
+  run_ = 0;
+  off_run_ = 0;
+  since_accept_ = 0;
+  reacquired_ = false;
+  qri_prev_ = false;
+  u_hat_ = Eigen::Vector3d::UnitZ();
+  p_u_ = 1.0;
+  u_seeded_ = false;
+  lockout_count_ = 0;
+  missing_ = 0;
+  reacquisitions_ = 0;
+  lockouts_ = 0;
+}
+
+void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm) {
+  if (std::isfinite(gravity) && gravity > 0.0) g_hat_ = gravity;
+  if (std::isfinite(sigma_norm) && sigma_norm > 0.0) config_.sigma_norm = sigma_norm;
+  out_.g_hat = g_hat_;
+}
+
+// Vector Mahalanobis test of §5.3 with F1's own gyro-propagated gravity direction û.
+bool GravityMonitor::vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro,
+                                 double g_pred) {
+  // û ← exp(−[ω]× T)·û (u = Rᵀe_z obeys u̇ = u × ω), Rodrigues' formula.
+  const Eigen::Vector3d k = -gyro * config_.period;
+  const double angle = k.norm();
+  if (angle > 1e-12) {
+    const Eigen::Vector3d axis = k / angle;
+    const double c = std::cos(angle), s = std::sin(angle);
+    u_hat_ = u_hat_ * c + axis.cross(u_hat_) * s + axis * (axis.dot(u_hat_) * (1.0 - c));
+    u_hat_.normalize();
+  }
+  const double step_sigma = config_.sigma_gyro * config_.period;
+  p_u_ += step_sigma * step_sigma;
+  if (!u_seeded_) return true;  // no reference direction yet: the norm test decides
+  if (since_accept_ > config_.lockout && gyro.norm() < config_.lockout_omega) {
+    // Lock-out guard: nothing accepted for long while the gyro says "still": norm test alone.
+    if (lockout_count_ == 0) ++lockouts_;
+    ++lockout_count_;
+    u_seeded_ = false;
+    return true;
+  }
+  const Eigen::Vector3d r = a - g_pred * u_hat_;
+  const double s0 = config_.sigma_norm * config_.sigma_norm + config_.sigma_qs * config_.sigma_qs;
+  const double r_par = r.dot(u_hat_);
+  const double r_perp2 = std::max(0.0, r.squaredNorm() - r_par * r_par);
+  const double d2 = r_par * r_par / s0 + r_perp2 / (g_pred * g_pred * p_u_ + s0);
+  out_.mahalanobis = d2;
+  return d2 <= config_.vector_threshold;
+}
+
+void GravityMonitor::track_direction(const Eigen::Vector3d& a) {
+  const double norm = a.norm();
+  if (!(norm > 0.0)) return;
+  const Eigen::Vector3d measured = a / norm;
+  const double s0 = config_.sigma_norm * config_.sigma_norm + config_.sigma_qs * config_.sigma_qs;
+  const double r_u = s0 / (g_hat_ * g_hat_);
+  if (!u_seeded_) {
+    u_hat_ = measured;
+    p_u_ = r_u;
+    u_seeded_ = true;
+    lockout_count_ = 0;
+    return;
+  }
+  const double gain = p_u_ / (p_u_ + r_u);
+  u_hat_ += gain * (measured - u_hat_);
+  u_hat_.normalize();
+  p_u_ *= 1.0 - gain;
+}
+
+const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
+                                                 const Eigen::Vector3d* gyro) {
+  out_.gamma_f = true;
+  out_.mahalanobis = 0.0;
+  const double p_pred = p_g_ + config_.q_g * config_.period;  // ALGORITHM §5.3 predict
+  const double r_g = config_.sigma_norm * config_.sigma_norm + config_.sigma_qs * config_.sigma_qs;
+  const double s = p_pred + r_g;
+  out_.s = s;
+  bool raw = false;
+  const bool gyro_ok = gyro != nullptr && gyro->allFinite();
+  if (!accel.allFinite()) {
+    ++missing_;
+    out_.innovation = 0.0;
+  } else {
+    const double e = accel.norm() - g_hat_;
+    out_.innovation = e;
+    raw = e * e <= config_.kappa * config_.kappa * s;  // covariance test, §5.3
+    if (config_.gyro_gate > 0.0) raw = raw && gyro_ok && gyro->norm() < config_.gyro_gate;
+    if (config_.vector_test && gyro_ok) {
+      const bool vector_ok = vector_test(accel, *gyro, g_hat_);
+      raw = raw && vector_ok;
+    }
+    if (raw) {
+      const double gain = p_pred / s;
+      g_hat_ += gain * e;
+      p_g_ = (1.0 - gain) * p_pred;
+      if (config_.vector_test) track_direction(accel);
+    }
+  }
+  if (!raw) p_g_ = p_pred;
+  since_accept_ = raw ? 0 : since_accept_ + 1;
+  if (raw) reacquired_ = false;
+  if (config_.reacquire > 0 && since_accept_ > config_.reacquire && !reacquired_) {
+    p_g_ += config_.sigma_reacquire * config_.sigma_reacquire;  // re-acquisition, §5.3
+    reacquired_ = true;
+    ++reacquisitions_;
+  }
+  run_ = raw ? run_ + 1 : 0;
+  const bool qri = run_ >= config_.debounce;  // debounce, §5.3
+  if (qri && !qri_prev_ && off_run_ >= config_.forget_min_off) out_.gamma_f = false;  // §5.2
+  off_run_ = qri ? 0 : off_run_ + 1;
+  qri_prev_ = qri;
+  out_.raw = raw;
+  out_.qri = qri;
+  out_.g_hat = g_hat_;
+  return out_;
+}
+
+}  // namespace fusegraph::hybrid

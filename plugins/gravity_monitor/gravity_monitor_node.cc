@@ -1,0 +1,142 @@
+// Node `gravity_monitor` (see gravity_monitor_node.hpp), ALGORITHM §5.3.
+#include "gravity_monitor_node.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/plugin.hpp"
+
+namespace fusegraph::hybrid {
+
+void GravityMonitorNode::configure(const Params& p, Ports& ports) {
+  GravityMonitorConfig c;
+  const double rate = p.number("rate", 200.0, "sample rate f_s", Check::positive(), "Hz");
+  c.period = 1.0 / rate;
+  c.gravity = p.number("gravity", c.gravity, "initial ĝ", Check::positive(), "m/s²");
+  c.p0 = p.number("p0", c.p0, "P_g,0", Check::positive(), "(m/s²)²");
+  c.q_g = p.number("q_g", c.q_g, "scale drift q_g of ĝ", Check::nonnegative(), "(m/s²)²/s");
+  c.sigma_norm = p.number("sigma_accel", c.sigma_norm,
+                          "σ_‖a‖ ≈ per-axis accelerometer noise per sample; set it from the data "
+                          "(noise file or init_from_rest_s, ALGORITHM §13.1)",
+                          Check::positive(), "m/s²");
+  c.sigma_qs =
+      p.number("sigma_qs", c.sigma_qs, "tolerated micro-acceleration (the gate width's main knob)",
+               Check::nonnegative(), "m/s²");
+  c.kappa = p.number("kappa", c.kappa, "acceptance gate", Check::positive(), "σ");
+  const double debounce_s = p.number("debounce_s", 0.05, "N_on: consecutive accepts before QRI = 1",
+                                     Check::nonnegative(), "s");
+  c.debounce = std::max(1, static_cast<int>(std::lround(debounce_s * rate)));
+  c.forget_min_off = static_cast<int>(std::lround(
+      p.number("forget_min_off_s", 0.0,
+               "γ_f fires only after a QRI = 0 run at least this long (0 = seed, ALGORITHM §13.5)",
+               Check::nonnegative(), "s") *
+      rate));
+  c.gyro_gate = p.number("gyro_gate", 1.5,
+                         "QRI needs ‖ω‖ below this when the gyro is connected (0 = off; ALGORITHM "
+                         "§5.3, §13.3)",
+                         Check::nonnegative(), "rad/s");
+  c.vector_test = p.boolean("vector_test", false,
+                            "also require the vector Mahalanobis test (needs the gyro, §5.3)");
+  c.vector_threshold = p.number("vector_threshold", c.vector_threshold,
+                                "χ²₃ gate of the vector test", Check::positive());
+  c.sigma_gyro = p.number("sigma_gyro", c.sigma_gyro, "gyro noise per sample (vector test)",
+                          Check::positive(), "rad/s");
+  c.lockout = static_cast<int>(std::lround(
+      p.number("lockout_s", 10.0, "vector-test lock-out guard", Check::positive(), "s") * rate));
+  c.lockout_omega = p.number("lockout_omega", c.lockout_omega, "‖ω‖ under which the guard counts",
+                             Check::positive(), "rad/s");
+  c.reacquire = static_cast<int>(
+      std::lround(p.number("reacquire_s", 10.0,
+                           "add σ_re² to P_g once after this long without an accept (0 = off)",
+                           Check::nonnegative(), "s") *
+                  rate));
+  c.sigma_reacquire = p.number("sigma_reacquire", c.sigma_reacquire, "re-acquisition σ_re",
+                               Check::nonnegative(), "m/s²");
+  const std::string noise = p.optional_path(
+      "noise", "fusegraph-imu-noise file: sets sigma_accel and sigma_gyro (sigma_per_sample)");
+  if (!noise.empty() && !p.describing()) {
+    const ImuNoise n = load_imu_noise(noise);
+    if (n.accelerometer && n.accelerometer->sigma_per_sample > 0.0) {
+      c.sigma_norm = n.accelerometer->sigma_per_sample;
+    }
+    if (n.gyroscope && n.gyroscope->sigma_per_sample > 0.0) {
+      c.sigma_gyro = n.gyroscope->sigma_per_sample;
+    }
+  }
+  init_rest_ = static_cast<int>(std::lround(
+      p.number("init_from_rest_s", 0.0,
+               "estimate ĝ and sigma_accel from this much start-up rest (0 = off, §13.1)",
+               Check::nonnegative(), "s") *
+      rate));
+  config_ = c;
+  ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
+  ports.optional_input("gyro", types::kVector3, gyro_in_,
+                       "body rate, rad/s (gyro gate, vector test)");
+  ports.output("qri", types::kFlag, qri_out_, "quasi-static regime indicator γ_g");
+  ports.output("gamma_f", types::kFlag, gamma_f_out_, "forgetting switch: 0 on QRI 0→1");
+  ports.output("raw", types::kFlag, raw_out_, "this sample passed the tests (before debounce)");
+  ports.output("g_hat", types::kScalar, g_out_, "gravity magnitude estimate, m/s²");
+  ports.output("innovation", types::kScalar, innovation_out_, "‖a‖ − ĝ, m/s²");
+  ports.output("S", types::kScalar, s_out_, "innovation variance, (m/s²)²");
+  ports.output("mahalanobis", types::kScalar, d2_out_, "vector test d² (0 when off)");
+}
+
+void GravityMonitorNode::start() {
+  monitor_.configure(config_);
+  rest_.clear();
+  initializing_ = init_rest_ > 0;
+  samples_ = qri_samples_ = gamma_f_zero_ = missing_ = 0;
+}
+
+void GravityMonitorNode::step(const Tick& tick) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d accel =
+      accel_in_.valid() ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Constant(nan);
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
+  const bool have_gyro = gyro_in_.connected();
+  if (have_gyro)
+    gyro = gyro_in_.valid() ? Eigen::Vector3d(gyro_in_.value()) : Eigen::Vector3d::Constant(nan);
+  ++samples_;
+  if (!accel.allFinite()) ++missing_;
+  const double t = accel_in_.valid() ? accel_in_.stamp() : tick.time;
+  if (initializing_) {  // start-up rest (§13.1): QRI = 0 until the statistics are in
+    rest_.add(accel);
+    if (rest_.count() >= init_rest_) {
+      monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()));
+      initializing_ = false;
+    }
+    qri_out_.set(0.0, t);
+    gamma_f_out_.set(1.0, t);
+    raw_out_.set(0.0, t);
+    g_out_.set(monitor_.output().g_hat, t);
+    innovation_out_.set(0.0, t);
+    s_out_.set(0.0, t);
+    d2_out_.set(0.0, t);
+    return;
+  }
+  const GravityMonitorOutput& o = monitor_.step(accel, have_gyro ? &gyro : nullptr);
+  qri_samples_ += o.qri;
+  gamma_f_zero_ += !o.gamma_f;
+  qri_out_.set(o.qri ? 1.0 : 0.0, t);
+  gamma_f_out_.set(o.gamma_f ? 1.0 : 0.0, t);
+  raw_out_.set(o.raw ? 1.0 : 0.0, t);
+  g_out_.set(o.g_hat, t);
+  innovation_out_.set(o.innovation, t);
+  s_out_.set(o.s, t);
+  d2_out_.set(o.mahalanobis, t);
+}
+
+void GravityMonitorNode::report(Report& r) const {
+  r.count("samples", samples_);
+  r.count("quasi-static samples (QRI = 1)", qri_samples_);
+  r.count("forgetting triggers (γ_f = 0)", gamma_f_zero_);
+  if (missing_ > 0) r.count("accel missing or non-finite", missing_, "treated as not quasi-static");
+  if (monitor_.reacquisitions() > 0) r.count("re-acquisitions", monitor_.reacquisitions());
+  if (monitor_.lockouts() > 0) r.count("vector-test lock-outs", monitor_.lockouts());
+}
+
+}  // namespace fusegraph::hybrid
+
+FUSEGRAPH_REGISTER_NODE(fusegraph::hybrid::GravityMonitorNode, "gravity_monitor",
+                        "F1: quasi-static detector, scalar KF on ‖a‖ with a gate (ALGORITHM §5.3)");

@@ -1,0 +1,91 @@
+// F3, the angular position filter of the hybrid filter (ALGORITHM §5.5).
+//
+// State x_θ = [θ1 roll, θ2 pitch] (rad) with covariance P_θ (2×2); yaw θ3 open loop.
+//   predict  exact (default, ALGORITHM §13.2): q⁻ = q ⊗ exp(ω_c·T), θ⁻ = euler(q⁻)
+//            euler (the seed, §1.2/§5.5):      θ⁻_12 = θ_12 + T·E_12(θ̄)·ω_c, θ3 += T·E_3(θ̄)·ω_c
+//            with ω_c = ω − ω_corr the drift-compensated body rate (so E_12·ω_corr = x̂_d, §5.5
+//            u_k = T(E_12 ω − x̂_d)).
+//            P⁻ = P + T²·[(E Σ_ω Eᵀ)_12 + P_d + σ_fl² I]                        (§5.5 Q_θ)
+//   update   (only when γ_θ = 1) y = tilt(a) (§1.3), innovation wrapped to (−π, π],
+//            R_θ = J Σ_a Jᵀ + (σ_qs/g)² I, Joseph form (kalman.hpp). Exact mode rebuilds q from
+//            the corrected roll, pitch and the unchanged yaw.
+// Pitch near ±90° (documented behaviour, tested): exact mode propagates the quaternion with no
+// singularity; its Euler output follows rotation::matrix_to_euler (pitch in [−90°, 90°]); E and J
+// use the pitch clamped at 89°, so R_θ's roll variance is large there and roll updates are weak.
+// Euler mode (the seed) cannot pass ±90°: its pitch state is held within ±89°.
+// Invariants: |q| = 1; P_θ SPD; outputs finite (an update that would break this is refused).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "fusegraph/kalman.hpp"
+
+namespace fusegraph::hybrid {
+
+enum class Propagation { kExact, kEuler };
+
+struct AngleFilterConfig {
+  double period = 1.0 / 200.0;  // T, s
+  Propagation propagation = Propagation::kExact;
+  Eigen::Matrix3d sigma_gyro = Eigen::Matrix3d::Identity() * 1.75e-3 * 1.75e-3;  // Σ_ω, (rad/s)²
+  Eigen::Matrix3d sigma_accel = Eigen::Matrix3d::Identity() * 0.0147 * 0.0147;   // Σ_a, (m/s²)²
+  double sigma_qs = 0.1;      // tolerated micro-acceleration, m/s²
+  double sigma_floor = 0.01;  // residual-drift floor σ_fl, rad/s
+  double gravity = 9.80665;   // m/s²
+  double p0 =
+      (2.0 * std::numbers::pi / 180.0) * (2.0 * std::numbers::pi / 180.0);  // P_θ,0 = p0·I, rad²
+};
+
+class AngleFilter {
+ public:
+  AngleFilter() { reset(); }
+  explicit AngleFilter(const AngleFilterConfig& config) : config_(config) { reset(); }
+  void configure(const AngleFilterConfig& config) {
+    config_ = config;
+    reset();
+  }
+  /// θ = 0, P = p0·I.
+  void reset();
+  /// Sets the attitude (roll, pitch, yaw) and P = p0·I.
+  void initialize(const Eigen::Vector3d& euler);
+
+  /// Prediction with the compensated body rate ω_c (rad/s); `e` = E(θ̄); `p_d` = Euler-rate
+  /// drift covariance (2×2) from F2 (zero when there is no F2).
+  void predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,
+               const Eigen::Matrix2d& p_d);
+  /// Update with the accelerometer tilt; `j` = J(θ̄). Returns false if refused.
+  bool update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double, 2, 3>& j);
+  /// γ_θ = 0: no update this step.
+  void skip();
+
+  const Eigen::Vector3d& euler() const { return euler_; }
+  const Eigen::Quaterniond& quaternion() const { return q_; }
+  const Eigen::Matrix2d& covariance() const { return p_; }
+  const Eigen::Vector2d& innovation() const { return innovation_; }
+  const Eigen::Matrix2d& innovation_covariance() const { return s_; }
+  double nis() const { return nis_; }
+  const Eigen::Matrix2d& gain() const { return gain_; }
+  bool updated() const { return updated_; }
+  std::int64_t refused() const { return refused_; }
+  const AngleFilterConfig& config() const { return config_; }
+
+ private:
+  void sync_quaternion();
+  AngleFilterConfig config_;
+  Eigen::Vector3d euler_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  Eigen::Matrix2d p_ = Eigen::Matrix2d::Identity();
+  kalman::KalmanWorkspace<2, 2> ws_;
+  Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d gain_ = Eigen::Matrix2d::Zero();
+  double nis_ = 0.0;
+  bool updated_ = false;
+  std::int64_t refused_ = 0;
+};
+
+}  // namespace fusegraph::hybrid

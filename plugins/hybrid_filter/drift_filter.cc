@@ -1,0 +1,108 @@
+// F2 drift filter, ALGORITHM §5.4 (see drift_filter.hpp).
+#include "drift_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fusegraph::hybrid {
+
+void DriftFilter::reset() {
+  x_.setZero();
+  p_ = config_.p0 * Eigen::Matrix3d::Identity();
+  if (config_.state == DriftState::kEulerRate) {
+    p_(2, 2) = 0.0;  // unused third state
+  }
+  off_run_ = 0;
+  innovation_.setZero();
+  s_.setZero();
+  gain_.setZero();
+  nis_ = 0.0;
+  ok_ = true;
+  refused_ = 0;
+}
+
+void DriftFilter::set_initial(const Eigen::Vector3d& body_bias, const Matrix23& e12) {
+  if (!body_bias.allFinite()) return;
+  if (config_.state == DriftState::kBodyBias) {
+    x_ = body_bias;
+  } else {
+    x_.head<2>() = e12 * body_bias;  // x̂_d,0 = E_12·(mean gyro at rest), §5.4
+    x_(2) = 0.0;
+  }
+}
+
+void DriftFilter::predict(bool gamma_f, bool qri) {
+  const int n = dimension();
+  double inflation = config_.q_d * config_.period;  // Q = q_d·T·I
+  double forget = 0.0;
+  if (!gamma_f) {
+    switch (config_.forgetting) {
+      case Forgetting::kNone:
+        break;
+      case Forgetting::kSeed:  // Q_F = σ_f² I, ALGORITHM §5.4 [S]
+        forget = config_.sigma_f * config_.sigma_f;
+        break;
+      case Forgetting::kMild:  // Q_F = q_dyn·T·L_off·I, ALGORITHM §5.4 [E]
+        forget = config_.mild_factor * config_.q_d * config_.period * off_run_;
+        break;
+    }
+  }
+  off_run_ = qri ? 0 : off_run_ + 1;
+  for (int i = 0; i < n; ++i) {
+    double add = inflation;
+    if (forget > 0.0) {
+      // Bounded inflation (ALGORITHM §13.5): never push P_ii above p_max through forgetting.
+      const double room = std::max(0.0, config_.p_max - p_(i, i) - inflation);
+      add += std::min(forget, room);
+    }
+    p_(i, i) += add;
+  }
+}
+
+bool DriftFilter::update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d,
+                         const Matrix23& e12) {
+  if (config_.state == DriftState::kEulerRate) {
+    Eigen::Vector2d x = x_.head<2>();
+    Eigen::Matrix2d p = p_.topLeftCorner<2, 2>();
+    ok_ = ws2_.update(x, p, y_d, Eigen::Matrix2d::Identity(), r_d);
+    innovation_ = ws2_.innovation();
+    s_ = ws2_.S();
+    if (ok_) {
+      x_.head<2>() = x;
+      p_.topLeftCorner<2, 2>() = p;
+      gain_.topRows<2>() = ws2_.gain();
+      gain_.row(2).setZero();
+      nis_ = ws2_.nis();
+    }
+  } else {
+    ok_ = ws3_.update(x_, p_, y_d, e12, r_d);
+    innovation_ = ws3_.innovation();
+    s_ = ws3_.S();
+    if (ok_) {
+      gain_ = ws3_.gain();
+      nis_ = ws3_.nis();
+    }
+  }
+  if (!ok_) {
+    ++refused_;
+    nis_ = 0.0;
+  }
+  return ok_;
+}
+
+Eigen::Vector2d DriftFilter::euler_rate_drift(const Matrix23& e12) const {
+  if (config_.state == DriftState::kEulerRate) return x_.head<2>();
+  return e12 * x_;
+}
+
+Eigen::Matrix2d DriftFilter::euler_rate_covariance(const Matrix23& e12) const {
+  if (config_.state == DriftState::kEulerRate) return p_.topLeftCorner<2, 2>();
+  return e12 * p_ * e12.transpose();
+}
+
+Eigen::Vector3d DriftFilter::body_correction(const Eigen::Matrix3d& e_inverse) const {
+  if (config_.state == DriftState::kBodyBias) return x_;
+  return e_inverse.leftCols<2>() * x_.head<2>();
+}
+
+}  // namespace fusegraph::hybrid

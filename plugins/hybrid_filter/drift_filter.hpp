@@ -1,0 +1,100 @@
+// F2, the gyro compensation (drift) filter of the hybrid filter (ALGORITHM §5.4, §7).
+//
+// Two state choices:
+//  - kEulerRate (seed, §5.4 [S]): x_d ∈ R² = the Euler-rate drift of roll and pitch,
+//    x_d = E_12(θ̄)·d_ω. Measurement y_d = x_d + v_d (H = I).
+//  - kBodyBias (ALGORITHM §13.4 [E]): b ∈ R³ = the body-frame gyro bias, which does not go
+//    stale when the attitude changes. Measurement y_d = E_12(θ̄)·b + v_d (H = E_12(θ̄)).
+// Random-walk model x_{k+1} = x_k + w, Q = q_d·T·I. Prediction with the forgetting factor (§5.4):
+//   P⁻ = P + Q + (1 − γ_f)·Q_F
+//   kSeed: Q_F = σ_f²·I ("σ_f² → ∞ ⇒ K_d → I")
+//   kMild: Q_F = q_dyn·T·L_off·I, L_off = length of the preceding QRI = 0 run, q_dyn = m·q_d
+//   kNone: no forgetting.
+// Bounded inflation (ALGORITHM §13.5): the forgetting term never raises a diagonal entry of P
+// above `p_max` (∞ = unbounded, the seed).
+// Update (§4.1, Joseph form, LDLT) only when γ_d = 1: the caller calls update(); otherwise P⁻
+// stays. Invariants: P symmetric positive definite (kalman.hpp refuses updates that would break
+// it).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+
+#include "fusegraph/kalman.hpp"
+
+namespace fusegraph::hybrid {
+
+enum class DriftState { kEulerRate, kBodyBias };
+enum class Forgetting { kNone, kSeed, kMild };
+
+struct DriftFilterConfig {
+  DriftState state = DriftState::kEulerRate;
+  double period = 1.0 / 200.0;  // T, s
+  double q_d = 1e-8;            // drift random walk, (rad/s)²/s
+  Forgetting forgetting = Forgetting::kSeed;
+  double sigma_f = 0.05;                                   // kSeed: Q_F = σ_f² I, rad/s
+  double mild_factor = 100.0;                              // kMild: q_dyn = mild_factor·q_d
+  double p_max = std::numeric_limits<double>::infinity();  // bound on inflation, (rad/s)²
+  double p0 = 0.05 * 0.05;                                 // P_d,0 = p0·I, (rad/s)²
+};
+
+class DriftFilter {
+ public:
+  using Matrix23 = Eigen::Matrix<double, 2, 3>;
+
+  DriftFilter() { reset(); }
+  explicit DriftFilter(const DriftFilterConfig& config) : config_(config) { reset(); }
+  void configure(const DriftFilterConfig& config) {
+    config_ = config;
+    reset();
+  }
+  /// x = 0, P = p0·I.
+  void reset();
+  /// Initial state: Euler-rate drift (kEulerRate) or body bias (kBodyBias) from a rest period.
+  void set_initial(const Eigen::Vector3d& body_bias, const Matrix23& e12);
+
+  /// P⁻ = P + Q + (1 − γ_f)·Q_F. `qri` counts L_off for the mild forgetting.
+  void predict(bool gamma_f, bool qri);
+  /// y_d = H x + v_d, v_d ~ N(0, R_d), H = I (kEulerRate) or E_12 (kBodyBias). Returns false if
+  /// the update was refused (R_d not SPD or non-finite numbers); the state then stays predicted.
+  bool update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d, const Matrix23& e12);
+  /// No measurement this step (γ_d = 0).
+  void skip() { nis_ = 0.0; }
+
+  /// The drift as an Euler rate of roll and pitch, x̂_d (rad/s).
+  Eigen::Vector2d euler_rate_drift(const Matrix23& e12) const;
+  /// Its covariance P_d (2×2), (rad/s)².
+  Eigen::Matrix2d euler_rate_covariance(const Matrix23& e12) const;
+  /// The body-frame rate correction ω_corr with E_12·ω_corr = x̂_d and no yaw-rate part:
+  /// kBodyBias: b̂; kEulerRate: E⁻¹·[x̂_d; 0] (E⁻¹ from the caller).
+  Eigen::Vector3d body_correction(const Eigen::Matrix3d& e_inverse) const;
+
+  const DriftFilterConfig& config() const { return config_; }
+  int dimension() const { return config_.state == DriftState::kBodyBias ? 3 : 2; }
+  const Eigen::Vector3d& state() const { return x_; }       // first dimension() entries used
+  const Eigen::Matrix3d& covariance() const { return p_; }  // top-left dimension() block
+  /// Innovation, S, NIS and gain of the last update (2-dimensional measurement).
+  const Eigen::Vector2d& innovation() const { return innovation_; }
+  const Eigen::Matrix2d& innovation_covariance() const { return s_; }
+  double nis() const { return nis_; }
+  const Eigen::Matrix<double, 3, 2>& gain() const { return gain_; }
+  bool last_update_ok() const { return ok_; }
+  std::int64_t refused() const { return refused_; }
+
+ private:
+  DriftFilterConfig config_;
+  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d p_ = Eigen::Matrix3d::Identity();
+  int off_run_ = 0;
+  kalman::KalmanWorkspace<2, 2> ws2_;
+  kalman::KalmanWorkspace<3, 2> ws3_;
+  Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
+  Eigen::Matrix<double, 3, 2> gain_ = Eigen::Matrix<double, 3, 2>::Zero();
+  double nis_ = 0.0;
+  bool ok_ = true;
+  std::int64_t refused_ = 0;
+};
+
+}  // namespace fusegraph::hybrid

@@ -1,0 +1,226 @@
+// Node `hybrid_filter` (see hybrid_filter_node.hpp), ALGORITHM §5.
+#include "hybrid_filter_node.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/plugin.hpp"
+
+namespace fusegraph::hybrid {
+
+namespace {
+
+// Σ (3×3): `<key>_covariance` (SPD matrix, or a scalar s for s·I) if given, else σ²·I.
+Eigen::Matrix3d sensor_covariance(const Params& p, const std::string& key, double sigma,
+                                  const char* unit) {
+  const Eigen::MatrixXd def = Eigen::Matrix3d::Identity() * sigma * sigma;
+  const Eigen::MatrixXd m = p.matrix(
+      key + "_covariance", "per-sample noise covariance Σ (SPD 3×3, or s for s·I); overrides sigma",
+      {.rows = 3, .cols = 3, .spd = true}, def, unit);
+  return m;
+}
+
+}  // namespace
+
+void HybridFilterNode::configure(const Params& p, Ports& ports) {
+  HybridConfig c;
+  hybrid_ = p.text("mode", "hybrid",
+                   "hybrid (§5) or standard (seed standard KF, baseline B2: γ_θ ≡ 1, no F2)",
+                   {"hybrid", "standard"}) == "hybrid";
+  c.mode = hybrid_ ? HybridMode::kHybrid : HybridMode::kStandard;
+  const double rate = p.number("rate", 200.0, "sample rate f_s", Check::positive(), "Hz");
+  c.period = 1.0 / rate;
+  c.angle.propagation =
+      p.text(
+          "propagation", "exact",
+          "exact (quaternion exponential, §13.2) or euler (the seed's forward-Euler Euler angles)",
+          {"exact", "euler"}) == "exact"
+          ? Propagation::kExact
+          : Propagation::kEuler;
+  double sigma_a = p.number("sigma_accel", 0.0147,
+                            "accelerometer noise per sample and axis; set it from the data (noise "
+                            "file, init_from_rest_s; ALGORITHM §13.1)",
+                            Check::positive(), "m/s²");
+  double sigma_w = p.number("sigma_gyro", 1.75e-3, "gyro noise per sample and axis (§13.1)",
+                            Check::positive(), "rad/s");
+  const std::string noise = p.optional_path(
+      "noise", "fusegraph-imu-noise file: sets sigma_accel, sigma_gyro (and q_d from drift_q)");
+  double q_d = p.number("q_d", 1e-8, "F2 drift random walk (range 1e-10…1e-6, §5.7)",
+                        Check::nonnegative(), "(rad/s)²/s");
+  if (!noise.empty() && !p.describing()) {
+    const ImuNoise n = load_imu_noise(noise);
+    if (n.accelerometer && n.accelerometer->sigma_per_sample > 0.0)
+      sigma_a = n.accelerometer->sigma_per_sample;
+    if (n.gyroscope && n.gyroscope->sigma_per_sample > 0.0) sigma_w = n.gyroscope->sigma_per_sample;
+    if (n.gyroscope && n.gyroscope->drift_q > 0.0 && !p.has("q_d")) q_d = n.gyroscope->drift_q;
+  }
+  c.angle.sigma_accel = sensor_covariance(p, "accel", sigma_a, "(m/s²)²");
+  c.angle.sigma_gyro = sensor_covariance(p, "gyro", sigma_w, "(rad/s)²");
+  c.angle.sigma_qs = p.number("sigma_qs", 0.1, "quasi-static residual acceleration in R_θ (§5.5)",
+                              Check::nonnegative(), "m/s²");
+  c.angle.sigma_floor = p.number("sigma_floor", 0.01, "F3 residual-drift floor σ_fl (§5.5)",
+                                 Check::nonnegative(), "rad/s");
+  c.angle.gravity = p.number("gravity", 9.80665, "g used in J(θ̄)", Check::positive(), "m/s²");
+  const double s0 = p.number("sigma_theta0", 2.0 * std::numbers::pi / 180.0, "initial P_θ std",
+                             Check::positive(), "rad");
+  c.angle.p0 = s0 * s0;
+  c.drift.state = p.text("drift_state", "euler_rate",
+                         "euler_rate (seed, 2 states) or body_bias (3 states, §13.4)",
+                         {"euler_rate", "body_bias"}) == "euler_rate"
+                      ? DriftState::kEulerRate
+                      : DriftState::kBodyBias;
+  c.drift.q_d = q_d;
+  const std::string forgetting =
+      p.text("forgetting", "seed", "seed (σ_f² I), mild (q_dyn T L_off I) or none (§5.4)",
+             {"seed", "mild", "none"});
+  c.drift.forgetting = forgetting == "seed"   ? Forgetting::kSeed
+                       : forgetting == "mild" ? Forgetting::kMild
+                                              : Forgetting::kNone;
+  c.drift.sigma_f =
+      p.number("sigma_f", 0.05, "seed forgetting Q_F = σ_f² I", Check::nonnegative(), "rad/s");
+  c.drift.mild_factor =
+      p.number("mild_factor", 100.0, "mild forgetting q_dyn = factor·q_d", Check::nonnegative());
+  const double p_max =
+      p.number("forget_p_max", 0.0, "bound on P_d diagonal after forgetting (0 = unbounded, §13.5)",
+               Check::nonnegative(), "(rad/s)²");
+  c.drift.p_max = p_max > 0.0 ? p_max : std::numeric_limits<double>::infinity();
+  const double sd0 = p.number("sigma_drift0", 0.05, "initial P_d std", Check::positive(), "rad/s");
+  c.drift.p0 = sd0 * sd0;
+  c.drift_measurement = p.text("drift_measurement", "window",
+                               "window (slope_n(φ_g − θ_a), §5.4) or seed (E_12 ω − θ̇_aw)",
+                               {"window", "seed"}) == "window"
+                            ? DriftMeasurement::kWindow
+                            : DriftMeasurement::kSeed;
+  c.fit = p.text("fit", "best", "FOAW fit of the drift window", {"end", "best"}) == "end"
+              ? FoawFit::kEnd
+              : FoawFit::kBest;
+  c.window_cap = static_cast<int>(
+      p.integer("N", 100, "window cap (buffer N + 1)", Check::range(1, 100000), "samples"));
+  c.band =
+      p.number("d", 0.0, "internal FOAW band (0 = 5σ_θ from Σ_a)", Check::nonnegative(), "rad");
+  c.n_min = static_cast<int>(p.integer("n_min", c.window_cap / 4, "internal FOAW γ_aew: n ≥ n_min",
+                                       Check::at_least(1), "samples"));
+  c.omega_max =
+      p.number("omega_max", 1.0, "internal FOAW γ_aew: |θ̇_aw| ≤ ω_max", Check::positive(), "rad/s");
+  c.kappa_r =
+      p.number("kappa_r", 2.0, "κ_R window-overlap inflation of R_d (§5.4)", Check::positive());
+  c.internal_window =
+      p.boolean("internal_window", true,
+                "run FOAW inside when gamma_aew is not connected (false: F2 never updates)");
+  c.init_rest = static_cast<int>(std::lround(
+      p.number("init_from_rest_s", 0.0,
+               "estimate Σ_a, Σ_ω, gyro bias, tilt and d from this much start-up rest (0 = off)",
+               Check::nonnegative(), "s") *
+      rate));
+  config_ = c;
+
+  ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s");
+  ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
+  if (hybrid_ || p.describing()) {
+    ports.input("qri", types::kFlag, qri_in_, "quasi-static indicator (hybrid mode)");
+    ports.optional_input("gamma_f", types::kFlag, gamma_f_in_,
+                         "forgetting switch; default from QRI 0→1");
+    ports.optional_input("gamma_aew", types::kFlag, gamma_aew_in_, "FOAW validity γ_aew");
+    ports.optional_input("window", types::kScalar, window_in_, "FOAW window n, samples");
+    ports.optional_input("rate", types::vector(2), rate_in_, "FOAW rate θ̇_aw, rad/s");
+  }
+  ports.output("euler", types::kEuler, euler_out_, "roll, pitch, yaw (rad), ZYX");
+  ports.output("quaternion", types::kQuaternion, quaternion_out_, "w, x, y, z; sensor→world");
+  ports.output("drift", types::vector(2), drift_out_, "Euler-rate drift x̂_d, rad/s");
+  ports.output("gyro_bias", types::kVector3, bias_out_, "body-rate correction, rad/s");
+  ports.output("P_theta", types::covariance(2), p_theta_out_, "F3 covariance, rad²");
+  ports.output("P_drift", types::covariance(2), p_drift_out_, "F2 covariance, (rad/s)²");
+  ports.output("innovation", types::vector(2), innovation_out_, "F3 innovation, rad");
+  ports.output("S", types::covariance(2), s_out_, "F3 innovation covariance, rad²");
+  ports.output("nis", types::kScalar, nis_out_, "F3 NIS (0 when no update)");
+  ports.output("drift_innovation", types::vector(2), drift_innovation_out_, "F2 innovation, rad/s");
+  ports.output("drift_nis", types::kScalar, drift_nis_out_, "F2 NIS (0 when no update)");
+  ports.output("gamma_theta", types::kFlag, gamma_theta_out_, "γ_θ: F3 updated");
+  ports.output("gamma_d", types::kFlag, gamma_d_out_, "γ_d: F2 updated");
+  ports.output("gamma_f", types::kFlag, gamma_f_out_, "γ_f used (0: forgetting)");
+  ports.output("gamma_aew", types::kFlag, gamma_aew_out_, "γ_aew used");
+  ports.output("window", types::kScalar, window_out_, "window n used, samples");
+}
+
+void HybridFilterNode::start() {
+  if (hybrid_ && gamma_aew_in_.connected() && !window_in_.connected()) {
+    throw std::runtime_error(name() + ": input 'gamma_aew' is connected but 'window' is not");
+  }
+  if (hybrid_ && config_.drift_measurement == DriftMeasurement::kSeed &&
+      gamma_aew_in_.connected() && !rate_in_.connected()) {
+    throw std::runtime_error(name() + ": drift_measurement: seed needs the 'rate' input");
+  }
+  estimator_.configure(config_);
+  qri_prev_ = false;
+  samples_ = gamma_theta_ = gamma_d_ = forgetting_ = 0;
+}
+
+void HybridFilterNode::step(const Tick& tick) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  HybridInput in;
+  in.gyro = gyro_in_.valid() ? Eigen::Vector3d(gyro_in_.value()) : Eigen::Vector3d::Constant(nan);
+  in.accel =
+      accel_in_.valid() ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Constant(nan);
+  if (hybrid_) {
+    in.qri = qri_in_.on();
+    in.gamma_f = gamma_f_in_.connected() ? !(gamma_f_in_.valid() && gamma_f_in_.scalar() == 0.0)
+                                         : !(in.qri && !qri_prev_);
+    qri_prev_ = in.qri;
+    if (gamma_aew_in_.connected()) {
+      in.window_given = true;
+      in.gamma_aew = gamma_aew_in_.on() && window_in_.valid() && std::isfinite(window_in_.scalar());
+      in.window = in.gamma_aew ? static_cast<int>(window_in_.scalar()) : 0;
+      if (rate_in_.connected() && rate_in_.valid()) in.rate = rate_in_.value();
+      if (!in.rate.allFinite()) in.gamma_aew = false;
+    }
+  }
+  const HybridOutput& o = estimator_.step(in);
+  ++samples_;
+  gamma_theta_ += o.gamma_theta;
+  gamma_d_ += o.gamma_d;
+  forgetting_ += !o.gamma_f;
+  const double t = gyro_in_.valid() ? gyro_in_.stamp() : tick.time;
+  euler_out_.set(o.euler, t);
+  quaternion_out_.set(o.quaternion, t);
+  drift_out_.set(o.drift, t);
+  bias_out_.set(o.gyro_bias, t);
+  p_theta_out_.set(o.p_theta.reshaped<Eigen::RowMajor>(), t);
+  p_drift_out_.set(o.p_drift.reshaped<Eigen::RowMajor>(), t);
+  innovation_out_.set(o.innovation, t);
+  s_out_.set(o.s.reshaped<Eigen::RowMajor>(), t);
+  nis_out_.set(o.nis, t);
+  drift_innovation_out_.set(o.drift_innovation, t);
+  drift_nis_out_.set(o.drift_nis, t);
+  gamma_theta_out_.set(o.gamma_theta ? 1.0 : 0.0, t);
+  gamma_d_out_.set(o.gamma_d ? 1.0 : 0.0, t);
+  gamma_f_out_.set(o.gamma_f ? 1.0 : 0.0, t);
+  gamma_aew_out_.set(o.gamma_aew ? 1.0 : 0.0, t);
+  window_out_.set(static_cast<double>(o.window), t);
+}
+
+void HybridFilterNode::report(Report& r) const {
+  r.count("samples", samples_);
+  r.count("F3 updates (γ_θ = 1)", gamma_theta_);
+  if (hybrid_) {
+    r.count("F2 updates (γ_d = 1)", gamma_d_);
+    r.count("forgetting steps (γ_f = 0)", forgetting_);
+  }
+  if (estimator_.missing_gyro() > 0)
+    r.count("gyro missing or non-finite", estimator_.missing_gyro(), "step skipped");
+  if (estimator_.missing_accel() > 0)
+    r.count("accel missing or non-finite", estimator_.missing_accel(), "no update");
+  if (estimator_.window_mismatch() > 0) {
+    r.count("windows longer than the QRI run", estimator_.window_mismatch(), "γ_d forced to 0");
+  }
+  const std::int64_t refused =
+      estimator_.angle_filter().refused() + estimator_.drift_filter().refused();
+  if (refused > 0) r.count("updates refused (S not SPD / non-finite)", refused);
+}
+
+}  // namespace fusegraph::hybrid
+
+FUSEGRAPH_REGISTER_NODE(
+    fusegraph::hybrid::HybridFilterNode, "hybrid_filter",
+    "hybrid switched Kalman filter: drift F2 + angle F3 + γ switches (ALGORITHM §5)");

@@ -1,0 +1,225 @@
+// The hybrid switched filter, ALGORITHM §5.6 (see hybrid_orientation_estimator.hpp).
+#include "hybrid_orientation_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fusegraph/rotation.hpp"
+
+namespace fusegraph::hybrid {
+
+namespace rot = fusegraph::rotation;
+
+void HybridOrientationEstimator::configure(const HybridConfig& config) {
+  config_ = config;
+  config_.angle.period = config_.period;
+  config_.drift.period = config_.period;
+  angle_.configure(config_.angle);
+  drift_.configure(config_.drift);
+  const int capacity = std::max(2, config_.window_cap + 1);
+  e_ring_.resize(capacity);
+  tilt_ring_.resize(capacity);
+  reset();
+}
+
+void HybridOrientationEstimator::reset() {
+  angle_.configure(config_.angle);
+  drift_.configure(config_.drift);
+  e_ring_.clear();
+  tilt_ring_.clear();
+  phi_g_.setZero();
+  last_tilt_.setZero();
+  last_r12_.setZero();
+  // d = 5·σ_θ (ALGORITHM §4.2), σ_θ from J(0) Σ_a J(0)ᵀ: roll ~ σ_a,y/g, pitch ~ σ_a,x/g.
+  const double g = config_.angle.gravity;
+  band_ = config_.band > 0.0
+              ? Eigen::Vector2d::Constant(config_.band)
+              : Eigen::Vector2d(5.0 * std::sqrt(config_.angle.sigma_accel(1, 1)) / g,
+                                5.0 * std::sqrt(config_.angle.sigma_accel(0, 0)) / g);
+  rest_accel_.clear();
+  rest_gyro_.clear();
+  initializing_ = config_.init_rest > 0;
+  out_ = HybridOutput{};
+  missing_gyro_ = 0;
+  missing_accel_ = 0;
+  window_mismatch_ = 0;
+  publish();
+  out_.initializing = initializing_;
+}
+
+void HybridOrientationEstimator::initialize(const Eigen::Vector3d& euler,
+                                            const Eigen::Vector3d& gyro_bias) {
+  angle_.initialize(euler);
+  drift_.reset();
+  drift_.set_initial(gyro_bias, rot::euler_rate_rows_12<double>(euler));
+  initializing_ = false;
+  publish();
+}
+
+void HybridOrientationEstimator::finish_rest_initialisation() {
+  // ALGORITHM §13.1: noise levels, bias and tilt from the start-up rest period.
+  const Eigen::Vector3d accel_var = rest_accel_.variance();
+  const Eigen::Vector3d gyro_var = rest_gyro_.variance();
+  if ((accel_var.array() > 0.0).all()) config_.angle.sigma_accel = accel_var.asDiagonal();
+  if ((gyro_var.array() > 0.0).all()) config_.angle.sigma_gyro = gyro_var.asDiagonal();
+  const double g = rest_accel_.mean().norm();
+  if (std::isfinite(g) && g > 0.0) config_.angle.gravity = g;
+  if (config_.band <= 0.0) {
+    band_ = Eigen::Vector2d(5.0 * std::sqrt(config_.angle.sigma_accel(1, 1)) / g,
+                            5.0 * std::sqrt(config_.angle.sigma_accel(0, 0)) / g);
+  }
+  angle_.configure(config_.angle);
+  const Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(rest_accel_.mean());
+  const Eigen::Vector3d bias =
+      config_.mode == HybridMode::kHybrid ? rest_gyro_.mean() : Eigen::Vector3d::Zero();
+  initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0), bias);
+}
+
+void HybridOrientationEstimator::publish() {
+  out_.euler = angle_.euler();
+  out_.quaternion = rot::to_wxyz<double>(angle_.quaternion());
+  out_.p_theta = angle_.covariance();
+}
+
+void HybridOrientationEstimator::push_window_sample(const Eigen::Vector2d& tilt,
+                                                    const Eigen::Vector2d& r12) {
+  Eigen::Vector2d unwrapped = tilt;
+  if (e_ring_.size() == 0) {
+    phi_g_ = tilt;  // e starts at 0 in every QRI = 1 run; only slopes matter
+  } else {
+    // φ_g,k = φ_g,k−1 + T·E_12(θ̄)·ω_b (ALGORITHM §5.4), integrated with the trapezoidal rule:
+    // the rectangle rule lags the sampled angle by T/2·θ̇, which biases the window slope by
+    // T/2·θ̈ (≈ 5e-3 rad/s for a 1.2 s gait sway at 200 Hz; measured on the test generator).
+    phi_g_ += 0.5 * config_.period * (r12 + last_r12_);
+    unwrapped(0) = last_tilt_(0) + rot::wrap_angle(tilt(0) - last_tilt_(0));  // roll near ±π
+  }
+  last_r12_ = r12;
+  last_tilt_ = unwrapped;
+  e_ring_.push(phi_g_ - unwrapped);
+  if (config_.internal_window) tilt_ring_.push(unwrapped);
+}
+
+Eigen::Matrix2d HybridOrientationEstimator::drift_measurement_covariance(
+    int n, const Eigen::Matrix<double, 2, 3>& j, const Eigen::Matrix3d& e) const {
+  // R_d = κ_R [c_fit(n)·J Σ_a Jᵀ + c_g(n)·(E Σ_ω Eᵀ)_12]  (ALGORITHM §5.4)
+  const double c_fit = foaw_slope_variance_factor(config_.fit, n, config_.period);
+  double c_g = 1.0;  // seed measurement: instantaneous gyro rate
+  if (config_.drift_measurement == DriftMeasurement::kWindow) {
+    c_g = (config_.fit == FoawFit::kEnd ? 1.0 : 1.2) / n;
+  }
+  const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
+  return config_.kappa_r * (c_fit * (j * config_.angle.sigma_accel * j.transpose()) +
+                            c_g * (e12 * config_.angle.sigma_gyro * e12.transpose()));
+}
+
+const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
+  if (!in.gyro.allFinite()) {  // cannot propagate: hold the state, count
+    ++missing_gyro_;
+    return out_;
+  }
+  const bool accel_ok = in.accel.allFinite() && in.accel.squaredNorm() > 0.0;
+  if (!accel_ok) ++missing_accel_;
+  if (initializing_) {
+    if (accel_ok) rest_accel_.add(in.accel);
+    rest_gyro_.add(in.gyro);
+    if (rest_accel_.count() > 0) {
+      const Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(rest_accel_.mean());
+      angle_.initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0));
+      publish();
+    }
+    if (std::max(rest_accel_.count(), rest_gyro_.count()) >= config_.init_rest) {
+      finish_rest_initialisation();
+    }
+    out_.initializing = initializing_;
+    return out_;
+  }
+  out_.initializing = false;
+
+  // Linearisation point θ̄ = the last a-posteriori estimate (ALGORITHM §1.1).
+  const Eigen::Vector3d theta_bar = angle_.euler();
+  const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(theta_bar);
+  const Eigen::Matrix<double, 2, 3> j =
+      rot::tilt_jacobian<double>(theta_bar, config_.angle.gravity);
+  const Eigen::Vector2d tilt =
+      accel_ok ? rot::tilt_from_specific_force<double>(in.accel) : Eigen::Vector2d::Zero();
+
+  const bool standard = config_.mode == HybridMode::kStandard;
+  const bool qri = in.qri && accel_ok;
+  bool gamma_aew = false;
+  int n = 0;
+  if (!standard) {
+    const Eigen::Vector2d r12 = e.topRows<2>() * in.gyro;
+    if (!qri) {  // ALGORITHM §4.2 buffer rule
+      e_ring_.clear();
+      tilt_ring_.clear();
+    } else {
+      push_window_sample(tilt, r12);
+    }
+    Eigen::Vector2d rate = Eigen::Vector2d::Zero();
+    if (in.window_given) {
+      n = in.window;
+      rate = in.rate;
+      gamma_aew = in.gamma_aew;
+    } else if (config_.internal_window && qri) {
+      FoawOptions<2> opt;
+      opt.fit = config_.fit;
+      opt.band = band_;
+      opt.max_window = config_.window_cap;
+      opt.period = config_.period;
+      const FoawEstimate<2> est = foaw_estimate(tilt_ring_, opt);
+      n = est.window;
+      rate = est.slope;
+      gamma_aew = n >= config_.n_min && rate.cwiseAbs().maxCoeff() <= config_.omega_max;
+    }
+    if (gamma_aew && (n < 1 || n >= e_ring_.size())) {  // window longer than this QRI run
+      ++window_mismatch_;
+      gamma_aew = false;
+    }
+    const bool gamma_d = qri && gamma_aew;  // ALGORITHM §5.2
+    drift_.predict(in.gamma_f, qri);
+    if (gamma_d) {
+      const Eigen::Vector2d y_d = config_.drift_measurement == DriftMeasurement::kWindow
+                                      ? window_slope(e_ring_, n, config_.fit, config_.period)
+                                      : Eigen::Vector2d(r12 - rate);
+      drift_.update(y_d, drift_measurement_covariance(n, j, e), e.topRows<2>());
+    } else {
+      drift_.skip();
+    }
+    out_.gamma_d = gamma_d;
+    out_.gamma_f = in.gamma_f;
+  } else {
+    out_.gamma_d = false;
+    out_.gamma_f = true;
+  }
+  out_.gamma_aew = gamma_aew;
+  out_.window = n;
+
+  // F3 (ALGORITHM §5.5): compensated rate, gated tilt update.
+  const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
+  Eigen::Vector3d omega_corr = Eigen::Vector3d::Zero();
+  Eigen::Matrix2d p_d = Eigen::Matrix2d::Zero();
+  if (!standard) {
+    omega_corr = drift_.body_correction(rot::euler_rate_matrix_inverse<double>(theta_bar));
+    p_d = drift_.euler_rate_covariance(e12);
+  }
+  angle_.predict(in.gyro - omega_corr, e, p_d);
+  const bool gamma_theta = standard ? accel_ok : qri;
+  if (gamma_theta) {
+    angle_.update(tilt, j);
+  } else {
+    angle_.skip();
+  }
+  out_.gamma_theta = gamma_theta;
+  publish();
+  out_.drift = drift_.euler_rate_drift(e12);
+  out_.gyro_bias = omega_corr;
+  out_.p_drift = p_d;
+  out_.innovation = gamma_theta ? angle_.innovation() : Eigen::Vector2d::Zero();
+  out_.s = angle_.innovation_covariance();
+  out_.nis = angle_.nis();
+  out_.drift_innovation = out_.gamma_d ? drift_.innovation() : Eigen::Vector2d::Zero();
+  out_.drift_nis = drift_.nis();
+  return out_;
+}
+
+}  // namespace fusegraph::hybrid

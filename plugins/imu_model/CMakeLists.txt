@@ -1,0 +1,1 @@
+fusegraph_add_plugin(imu_model SOURCES imu_model_node.cc)

@@ -1,0 +1,11 @@
+# Hybrid filter estimators and plugins: gravity_monitor, adaptive_window, imu_model,
+# hybrid_filter (ALGORITHM §2, §4.2, §5, §7.3, §9). Owner: helper "hybrid".
+fusegraph_add_test(hybrid_estimators_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_estimators_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry)
+fusegraph_add_test(hybrid_stability_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_stability_test.cc
+  LIBRARIES hybrid_filter_objects plugin_entry)
+fusegraph_add_test(hybrid_scenario_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_scenario_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry)
