@@ -70,13 +70,14 @@ void CsvSource::configure(const Params& p, Ports& ports) {
                             " columns are given");
     }
     if (scale.size() != 1 && static_cast<int>(scale.size()) != dim) {
-      o.fail("scale", "expected 1 or " + std::to_string(dim) + " numbers, got " +
-                          std::to_string(scale.size()));
+      o.fail("scale", (dim == 1 ? std::string("expected 1 number")
+                                : "expected 1 or " + std::to_string(dim) + " numbers") +
+                          ", got " + std::to_string(scale.size()));
     }
     output->scale = scale.size() == 1 ? Eigen::VectorXd::Constant(dim, scale[0])
                                       : Eigen::Map<const Eigen::VectorXd>(scale.data(), dim).eval();
     output->columns_where = o.where("columns");
-    output->columns_key = "outputs." + name + ".columns";
+    output->columns_key = "nodes." + this->name() + ".params.outputs." + name + ".columns";
     outputs_.push_back(std::move(output));
   }
   for (auto& o : outputs_) {
@@ -103,7 +104,8 @@ void CsvSource::start() {
       throw ConfigError(where, key, e.what());
     }
   };
-  if (!rate_) selection.push_back(lookup(time_column_, time_where_, "time"));
+  if (!rate_)
+    selection.push_back(lookup(time_column_, time_where_, "nodes." + name() + ".params.time"));
   for (auto& o : outputs_) {
     o->first_slot = static_cast<int>(selection.size());
     for (const auto& c : o->columns)

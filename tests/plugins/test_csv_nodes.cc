@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -287,6 +288,40 @@ connections:
   EXPECT_EQ(report_count(s, "src", "malformed rows skipped"), 2);
 }
 
+TEST_F(CsvNodes, GzipInputWithProgressAndGzipOutput) {
+  const std::string in = (dir_ / "in.csv.gz").string();
+  {
+    CsvWriter w(in, {"t", "v"});
+    for (int k = 0; k < 50000; ++k) w.write_row(std::vector<double>{k * 0.01, k * 0.5});
+    w.commit();
+  }
+  const std::string out = (dir_ / "out.csv.gz").string();
+  Graph g = build(R"(nodes:
+  src: {type: csv_source, params: {path: )" +
+                  in + R"(, outputs: {v: {type: scalar, columns: [v]}}}}
+  out: {type: csv_sink, params: {path: )" +
+                  out + R"(, inputs: [v]}}
+connections:
+  - src.v -> out.v
+)");
+  std::vector<double> seen;
+  const RunSummary s = g.run([&](double p) { seen.push_back(p); });
+  EXPECT_EQ(s.samples, 50000);
+  ASSERT_GE(seen.size(), 2u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_EQ(g.node("src")->progress(), 1.0);
+  CsvReader r(out);
+  EXPECT_TRUE(r.compressed());
+  std::int64_t k = 0;
+  while (r.next()) {
+    ASSERT_EQ(r.value(0), k * 0.01);
+    ASSERT_EQ(r.value(1), k * 0.5);
+    ++k;
+  }
+  EXPECT_EQ(k, 50000);
+}
+
 TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
   const auto in = file("in.csv", "t,ax,ay\n0,1,2\n");
   const auto expect_error = [&](const std::string& outputs, int line, const std::string& fragment) {
@@ -307,8 +342,11 @@ TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
                "type 'vector3' has 3 components but 2 columns are given");
   expect_error("        a: {type: vector9, columns: [ax]}\n", 7, "unknown port type 'vector9'");
   expect_error("        a:\n          type: vector<2>\n          columns: [ax, gz]\n", 9,
-               "column 'gz' is not in the header of " + in + " (t, ax, ay)");
+               "nodes.src.params.outputs.a.columns: column 'gz' is not in the header of " + in +
+                   " (t, ax, ay)");
   expect_error("        a: {type: scalar, columns: [ax], scal: 2}\n", 7, "unknown parameter");
+  expect_error("        a: {type: scalar, columns: [ax], scale: [1, 2]}\n", 7,
+               "expected 1 number, got 2");
   EXPECT_FALSE(fs::exists(out_));
 }
 
