@@ -170,8 +170,10 @@ void HybridFilterNode::step(const Tick& tick) {
     qri_prev_ = in.qri;
     if (gamma_aew_in_.connected()) {
       in.window_given = true;
-      in.gamma_aew = gamma_aew_in_.on() && window_in_.valid() && std::isfinite(window_in_.scalar());
-      in.window = in.gamma_aew ? static_cast<int>(window_in_.scalar()) : 0;
+      const bool window_ok = window_in_.valid() && window_in_.scalar() >= 0.0 &&
+                             window_in_.scalar() <= 1e6;  // also rejects NaN
+      in.gamma_aew = gamma_aew_in_.on() && window_ok;
+      in.window = window_ok ? static_cast<int>(window_in_.scalar()) : 0;
       if (rate_in_.connected() && rate_in_.valid()) in.rate = rate_in_.value();
       if (!in.rate.allFinite()) in.gamma_aew = false;
     }
