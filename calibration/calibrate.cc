@@ -1,0 +1,160 @@
+// The calibration of one log: static detection with the threshold search (ALGORITHM §3.2),
+// accelerometer (§3.3), gyroscope offsets and gains (§3.4).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "calibration_internal.hpp"
+#include "fusegraph/calibration/calibration.hpp"
+
+namespace fusegraph::calib {
+namespace {
+
+void check_log(const ImuLog& log, const CalibrationOptions& o) {
+  if (!(log.sample_rate > 0.0)) throw CalibrationError("the sample rate must be > 0");
+  if (log.accel.size() != o.accel_axes.size()) {
+    throw CalibrationError("the log has " + std::to_string(log.accel.size()) +
+                           " accelerometer channels, the layout " +
+                           std::to_string(o.accel_axes.size()));
+  }
+  if (!log.gyro.empty() && log.gyro.size() != o.gyro_axes.size()) {
+    throw CalibrationError("the log has " + std::to_string(log.gyro.size()) +
+                           " gyroscope channels, the layout " + std::to_string(o.gyro_axes.size()));
+  }
+  for (const auto& ch : log.accel)
+    if (ch.size() != log.size()) throw CalibrationError("channel lengths differ");
+  for (const auto& ch : log.gyro)
+    if (ch.size() != log.size()) throw CalibrationError("channel lengths differ");
+  if (!log.temperature.empty() && log.temperature.size() != log.size()) {
+    throw CalibrationError("temperature length differs from the channels");
+  }
+}
+
+// Pooled within-interval standard deviation of each channel (raw units): the white noise per
+// sample that the fusion (§2.3) weighs with.
+std::vector<double> pooled_noise(const std::vector<std::vector<double>>& channels,
+                                 const std::vector<StaticPose>& poses) {
+  std::vector<double> out;
+  for (const auto& ch : channels) {
+    double s2 = 0.0, dof = 0.0;
+    for (const auto& p : poses) {
+      double mean = 0.0;
+      for (std::size_t i = p.span.begin; i < p.span.end; ++i) mean += ch[i];
+      mean /= static_cast<double>(p.span.length());
+      for (std::size_t i = p.span.begin; i < p.span.end; ++i) s2 += (ch[i] - mean) * (ch[i] - mean);
+      dof += static_cast<double>(p.span.length() - 1);
+    }
+    out.push_back(dof > 0.0 ? std::sqrt(s2 / dof) : 0.0);
+  }
+  return out;
+}
+
+}  // namespace
+
+CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) {
+  check_log(log, o);
+  const std::vector<double> var_norm = windowed_variance_norm(log, o.detector.window);
+  const double var_init =
+      initial_variance_norm(var_norm, log.sample_rate, o.detector.init_duration);
+  const auto min_length = static_cast<std::size_t>(
+      std::max(2.0, std::round(o.detector.min_duration * log.sample_rate)));
+
+  // ALGORITHM §3.2: try every multiplier, keep the fit with the lowest cost per interval.
+  struct Best {
+    double m = 0.0;
+    AccelFit fit;
+    std::vector<StaticPose> poses;
+    std::size_t saturated = 0;
+  };
+  std::optional<Best> best;
+  std::string last_error;
+  std::size_t most_intervals = 0;
+  for (const double m : o.detector.multipliers) {
+    const std::vector<Interval> spans = static_intervals(var_norm, m * var_init, min_length);
+    most_intervals = std::max(most_intervals, spans.size());
+    std::size_t saturated = 0;
+    std::vector<StaticPose> poses = pose_means(log, spans, o, &saturated);
+    try {
+      AccelFit fit = fit_accelerometer(poses, o);
+      if (!best || fit.cost_per_interval < best->fit.cost_per_interval) {
+        best = Best{m, std::move(fit), std::move(poses), saturated};
+      }
+    } catch (const CalibrationError& e) {
+      last_error = e.what();
+      if (saturated > 0) {
+        last_error += " (" + std::to_string(saturated) +
+                      " static intervals were dropped because they hold saturated samples)";
+      }
+    }
+  }
+  if (!best) {
+    if (most_intervals == 0) {
+      throw CalibrationError("no static interval found (threshold m·initial variance, m = " +
+                             std::to_string(o.detector.multipliers.front()) + "…" +
+                             std::to_string(o.detector.multipliers.back()) + ")");
+    }
+    throw CalibrationError(last_error);
+  }
+
+  CalibrationReport report;
+  report.multiplier = best->m;
+  report.intervals = best->poses.size();
+  report.saturated_intervals = best->saturated;
+  report.norm_errors = best->fit.norm_errors;
+  for (const auto& p : best->poses) report.static_spans.push_back(p.span);
+  ImuCalibration& cal = report.calibration;
+  cal.sources = log.sources;
+  cal.temperature_reference = o.temperature_reference;
+  double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const double t = log.temperature_at(i);
+    if (std::isfinite(t)) tmin = std::min(tmin, t), tmax = std::max(tmax, t);
+  }
+  if (tmin <= tmax) cal.temperature_min = tmin, cal.temperature_max = tmax;
+
+  cal.accelerometer = best->fit.sensor;
+  const std::vector<double> acc_noise = pooled_noise(log.accel, best->poses);
+  for (std::size_t j = 0; j < log.accel.size(); ++j) {
+    cal.accelerometer.channels[j].name =
+        log.accel_names.size() > j ? log.accel_names[j] : "a" + std::to_string(j);
+    cal.accelerometer.channels[j].noise_std = acc_noise[j];
+  }
+
+  if (!log.gyro.empty()) {
+    ImuSensorCalibration gyro = fit_gyro_offsets(best->poses, o);
+    if (o.gyro_gain) {
+      report.gyro_fit =
+          fit_gyro_gains(log, best->poses, cal.accelerometer, o.temperature_reference, o, gyro);
+    } else {
+      // Keep the nominal gains; a negative nominal flips the axis through the misalignment.
+      const ChannelLayout l = make_layout(o.gyro_axes, o.gyro_nominal, "gyroscope");
+      gyro.misalignment = l.axis_sign.asDiagonal();
+    }
+    const std::vector<double> gyr_noise = pooled_noise(log.gyro, best->poses);
+    double sum2 = 0.0;
+    for (const auto& p : best->poses) {  // calibrated rate at rest should be 0
+      std::vector<double> calibrated(log.gyro.size());
+      calibrate_channels(gyro, p.gyro.data(), p.temperature, o.temperature_reference,
+                         calibrated.data());
+      Eigen::Vector3d w;
+      if (fuse_channels(gyro, calibrated.data(), w)) sum2 += w.squaredNorm();
+    }
+    gyro.residual_rms = std::sqrt(sum2 / static_cast<double>(best->poses.size()));
+    for (std::size_t j = 0; j < log.gyro.size(); ++j) {
+      gyro.channels[j].name =
+          log.gyro_names.size() > j ? log.gyro_names[j] : "w" + std::to_string(j);
+      gyro.channels[j].noise_std = gyr_noise[j];
+    }
+    cal.gyroscope = std::move(gyro);
+  }
+
+  // Distinct orientations among the kept poses (for the report).
+  const ChannelLayout layout = make_layout(o.accel_axes, o.accel_nominal, "accelerometer");
+  std::vector<std::array<double, 3>> params;
+  for (const auto& c : cal.accelerometer.channels) params.push_back({c.gain, c.offset, c.thermal});
+  report.distinct_poses =
+      count_distinct_directions(best->poses, layout, params, o.temperature_reference);
+  return report;
+}
+
+}  // namespace fusegraph::calib

@@ -1,0 +1,304 @@
+// Gyroscope calibration, ALGORITHM §3.4 [L: imu_tk MultiPosGyroResidual, adapted to the seed's
+// per-channel model]: offsets/thermal terms from the static intervals (linear LS), gains from the
+// rotations between consecutive static poses.
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "calibration_internal.hpp"
+
+namespace fusegraph::calib {
+namespace {
+
+inline double scalar(double v) { return v; }
+template <typename J>
+double scalar(const J& v) {
+  return v.a;
+}
+
+// One transition between static poses i and i+1: bias-removed raw gyro samples d_j(t) (row-major,
+// n × m), the calibrated gravity directions u_i, u_{i+1}. For each combo (one channel per axis)
+// the body rotation is integrated (ALGORITHM §3.4.2, exponential map on the trapezoid rate) and
+// the residual is (R_{i→i+1}ᵀ u_i − u_{i+1}) / σ. Blocks: [k_0..k_{m−1}] signed gains, then
+// (optionally) the 6 off-diagonal terms of T_g.
+struct TransitionResidual {
+  const ChannelLayout* layout;
+  std::vector<double> d;
+  std::size_t m;
+  double dt;
+  Eigen::Vector3d u0, u1;
+  double sigma;
+  bool misalignment;
+  bool full_turn = false;  // known whole number of turns: R must be the identity
+
+  template <typename T>
+  void rate(const T* k, const T* t, std::size_t row, const std::array<int, 3>& c, T* w) const {
+    T x[3];
+    for (int a = 0; a < 3; ++a) x[a] = T(d[row * m + static_cast<std::size_t>(c[a])]) / k[c[a]];
+    if (misalignment) {
+      w[0] = x[0] + t[0] * x[1] + t[1] * x[2];
+      w[1] = t[2] * x[0] + x[1] + t[3] * x[2];
+      w[2] = t[4] * x[0] + t[5] * x[1] + x[2];
+    } else {
+      w[0] = x[0], w[1] = x[1], w[2] = x[2];
+    }
+  }
+
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    const T* k = p[0];
+    const T* t = misalignment ? p[1] : nullptr;
+    const std::size_t n = d.size() / m;
+    int out = 0;
+    for (const auto& c : layout->combos) {
+      T q[4] = {T(1), T(0), T(0), T(0)};  // body(t) → body(t_i), w first
+      T w0[3], w1[3];
+      rate(k, t, 0, c, w0);
+      for (std::size_t i = 1; i < n; ++i) {
+        rate(k, t, i, c, w1);
+        T h[3];
+        for (int a = 0; a < 3; ++a) h[a] = T(0.5 * dt) * (w0[a] + w1[a]) * T(0.5);  // θ/2
+        const T h2 = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
+        // exp([0, h]) to fourth order: |θ| per sample is small (< 0.1 rad).
+        const T cw = T(1) - h2 / T(2) + h2 * h2 / T(24);
+        const T sv = T(1) - h2 / T(6) + h2 * h2 / T(120);
+        const T e[4] = {cw, sv * h[0], sv * h[1], sv * h[2]};
+        const T nq[4] = {q[0] * e[0] - q[1] * e[1] - q[2] * e[2] - q[3] * e[3],
+                         q[0] * e[1] + q[1] * e[0] + q[2] * e[3] - q[3] * e[2],
+                         q[0] * e[2] - q[1] * e[3] + q[2] * e[0] + q[3] * e[1],
+                         q[0] * e[3] + q[1] * e[2] - q[2] * e[1] + q[3] * e[0]};
+        for (int a = 0; a < 4; ++a) q[a] = nq[a];
+        for (int a = 0; a < 3; ++a) w0[a] = w1[a];
+      }
+      const T norm = ceres::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      for (auto& v : q) v = v / norm;
+      if (full_turn) {  // rotation vector of R ≈ 2·sign(w)·vec(q), near the identity
+        const double sgn = scalar(q[0]) < 0.0 ? -2.0 : 2.0;
+        for (int a = 1; a < 4; ++a) r[out++] = T(sgn) * q[a] / T(sigma);
+        continue;
+      }
+      // Rᵀ u0 with R = R(q): rotate by the conjugate.
+      const T vx = T(u0.x()), vy = T(u0.y()), vz = T(u0.z());
+      const T w = q[0], x = -q[1], y = -q[2], z = -q[3];
+      const T tx = T(2) * (y * vz - z * vy), ty = T(2) * (z * vx - x * vz),
+              tz = T(2) * (x * vy - y * vx);
+      const T rx = vx + w * tx + (y * tz - z * ty);
+      const T ry = vy + w * ty + (z * tx - x * tz);
+      const T rz = vz + w * tz + (x * ty - y * tx);
+      r[out++] = (rx - T(u1.x())) / T(sigma);
+      r[out++] = (ry - T(u1.y())) / T(sigma);
+      r[out++] = (rz - T(u1.z())) / T(sigma);
+    }
+    return true;
+  }
+};
+
+Eigen::Vector3d gravity_direction(const StaticPose& p, const ImuSensorCalibration& accel,
+                                  double t_ref) {
+  std::vector<double> cal(p.accel.size());
+  calibrate_channels(accel, p.accel.data(), p.temperature, t_ref, cal.data());
+  Eigen::Vector3d body = Eigen::Vector3d::Zero();
+  fuse_channels(accel, cal.data(), body);
+  return body.normalized();
+}
+
+}  // namespace
+
+ImuSensorCalibration fit_gyro_offsets(const std::vector<StaticPose>& poses,
+                                      const CalibrationOptions& o) {
+  make_layout(o.gyro_axes, o.gyro_nominal, "gyroscope");  // validates the axes
+  const std::size_t m = o.gyro_axes.size();
+  const bool thermal =
+      thermal_identifiable(poses, o.gyro_thermal, o.thermal_min_spread, "gyroscope");
+  const std::size_t p = thermal ? 2 : 1;
+  if (poses.size() < p + 1) {
+    throw CalibrationError("found " + std::to_string(poses.size()) +
+                           " static intervals, the gyroscope offsets need at least " +
+                           std::to_string(p + 1));
+  }
+  // ALGORITHM §3.4.1: V̄_{j,i} = α_j + β_j (T_i − T_ref), linear least squares.
+  Eigen::MatrixXd a(static_cast<long>(poses.size()), static_cast<long>(p));
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    a(static_cast<long>(i), 0) = 1.0;
+    if (thermal) a(static_cast<long>(i), 1) = poses[i].temperature - o.temperature_reference;
+  }
+  const Eigen::MatrixXd ata_inv = (a.transpose() * a).inverse();
+  ImuSensorCalibration s;
+  s.unit = "rad/s";
+  for (std::size_t j = 0; j < m; ++j) {
+    Eigen::VectorXd y(static_cast<long>(poses.size()));
+    for (std::size_t i = 0; i < poses.size(); ++i) y[static_cast<long>(i)] = poses[i].gyro[j];
+    const Eigen::VectorXd x = ata_inv * (a.transpose() * y);
+    const double rss = (a * x - y).squaredNorm();
+    const double var = rss / static_cast<double>(poses.size() - p);
+    ImuChannelCalibration c;
+    c.axis = o.gyro_axes[j];
+    c.gain = o.gyro_nominal.empty() ? 1.0 : std::fabs(o.gyro_nominal[j]);
+    c.offset = x[0];
+    c.offset_std = std::sqrt(var * ata_inv(0, 0));
+    c.thermal = thermal ? x[1] : 0.0;
+    c.thermal_std = thermal ? std::sqrt(var * ata_inv(1, 1)) : 0.0;
+    c.thermal_identified = thermal;
+    s.channels.push_back(c);
+  }
+  return s;
+}
+
+GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& poses,
+                           const ImuSensorCalibration& accel, double t_ref,
+                           const CalibrationOptions& o, ImuSensorCalibration& gyro) {
+  const std::size_t m = gyro.channels.size();
+  GyroGainFit fit;
+  // Known full turns (Ferraris-style protocol, [E]): the rotation over the segment is identity.
+  auto make_segment = [&](const Interval& span, Eigen::Vector3d u0, Eigen::Vector3d u1,
+                          bool full_turn) {
+    TransitionResidual tr{
+        nullptr,  {}, m, 1.0 / log.sample_rate, u0, u1, o.sigma_rotation, o.gyro_misalignment,
+        full_turn};
+    tr.d.reserve(span.length() * m);
+    bool saturated = false;
+    for (std::size_t s = span.begin; s < span.end; ++s) {
+      const double dT = log.temperature_at(s) - t_ref;
+      for (std::size_t j = 0; j < m; ++j) {
+        const double v = log.gyro[j][s];
+        if (o.gyro_saturation.saturated(v) || !std::isfinite(v)) saturated = true;
+        tr.d.push_back(v - gyro.channels[j].offset - gyro.channels[j].thermal * dT);
+      }
+    }
+    return std::make_pair(std::move(tr), saturated);
+  };
+  std::vector<TransitionResidual> transitions;
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
+    const Interval span{poses[i].span.end, poses[i + 1].span.begin};
+    if (span.length() < 2) continue;
+    auto [tr, saturated] = make_segment(span, gravity_direction(poses[i], accel, t_ref),
+                                        gravity_direction(poses[i + 1], accel, t_ref), false);
+    if (saturated) {
+      ++fit.transitions_saturated;
+      continue;
+    }
+    transitions.push_back(std::move(tr));
+  }
+  std::vector<TransitionResidual> turns;
+  for (const TurnSegment& seg : o.gyro_turns) {
+    const auto b = static_cast<std::size_t>(
+        std::lower_bound(log.time.begin(), log.time.end(), seg.begin) - log.time.begin());
+    const auto e = static_cast<std::size_t>(
+        std::lower_bound(log.time.begin(), log.time.end(), seg.end) - log.time.begin());
+    if (e < b + 2) {
+      throw CalibrationError("gyroscope turn [" + std::to_string(seg.begin) + ", " +
+                             std::to_string(seg.end) + "] s holds no samples of the log");
+    }
+    auto [tr, saturated] =
+        make_segment({b, e}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), true);
+    if (saturated) {
+      ++fit.transitions_saturated;
+      continue;
+    }
+    turns.push_back(std::move(tr));
+  }
+
+  const std::size_t params = m + (o.gyro_misalignment ? 6 : 0);
+  const ChannelLayout layout = make_layout(o.gyro_axes, o.gyro_nominal, "gyroscope");
+  const std::size_t per = 3 * layout.combos.size();
+  for (auto& tr : transitions) tr.layout = &layout;
+  for (auto& tr : turns) tr.layout = &layout;
+  // Signed initial gains: the nominal, then the sign per axis that fits the rotations best
+  // (ties, e.g. turns only, keep the nominal sign).
+  std::vector<double> k(m), t(6, 0.0);
+  for (std::size_t j = 0; j < m; ++j) k[j] = gyro.channels[j].gain * layout.sign[j];
+  auto cost_of = [&](const TransitionResidual& tr, const std::vector<double>& gains) {
+    std::vector<double> r(per);
+    const double* blocks[2] = {gains.data(), t.data()};
+    tr(blocks, r.data());
+    double c = 0.0;
+    for (double v : r) c += v * v * o.sigma_rotation * o.sigma_rotation;
+    return c / static_cast<double>(layout.combos.size());
+  };
+  const std::vector<double> k_nominal = k;
+  auto sign_search = [&] {
+    k = k_nominal;
+    std::vector<double> best_k = k;
+    double best = 1e300;
+    for (int pattern = 0; pattern < 8; ++pattern) {
+      std::vector<double> trial = k;
+      for (std::size_t j = 0; j < m; ++j)
+        if (pattern & (1 << o.gyro_axes[j])) trial[j] = -trial[j];
+      double cost = 0.0;
+      for (const auto& tr : transitions) cost += cost_of(tr, trial);
+      if (cost < best * (1.0 - 1e-9)) best = cost, best_k = trial;
+    }
+    k = best_k;
+  };
+  sign_search();
+  // A transition the gyro cannot explain at all (direction off by > 30° with the nominal gains)
+  // is a cut in the log or a wrong pose: it is left out and counted.
+  const double limit = std::pow(2.0 * std::sin(0.5 * 30.0 * M_PI / 180.0), 2);
+  const std::size_t before = transitions.size();
+  std::erase_if(transitions, [&](const TransitionResidual& tr) { return cost_of(tr, k) > limit; });
+  fit.transitions_rejected = static_cast<int>(before - transitions.size());
+  if (fit.transitions_rejected > 0) sign_search();
+  // 2 useful residuals per rotation between poses (a unit vector), 1 per full turn.
+  const std::size_t have = 2 * transitions.size() + turns.size();
+  if (have < params) {
+    throw CalibrationError(
+        "found " + std::to_string(transitions.size()) +
+        " usable rotations between static poses and " + std::to_string(turns.size()) +
+        " full turns; the gyroscope gains need at least " + std::to_string(params) +
+        " equations (2 per rotation, 1 per turn)" +
+        (fit.transitions_rejected ? ", " + std::to_string(fit.transitions_rejected) +
+                                        " rotations were inconsistent with the gravity change"
+                                  : "") +
+        (fit.transitions_saturated ? ", some were dropped: saturated" : ""));
+  }
+  fit.turns_used = static_cast<int>(turns.size());
+  for (auto& tr : turns) transitions.push_back(std::move(tr));
+
+  ceres::Problem problem;
+  std::vector<double*> blocks = {k.data()};
+  if (o.gyro_misalignment) blocks.push_back(t.data());
+  for (const auto& tr : transitions) {
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<TransitionResidual, 10>(new TransitionResidual(tr));
+    cost->AddParameterBlock(static_cast<int>(m));
+    if (o.gyro_misalignment) cost->AddParameterBlock(6);
+    cost->SetNumResiduals(static_cast<int>(per));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_scale), blocks);
+  }
+  const SolveStats stats = solve(problem);
+  fit.transitions_used = static_cast<int>(transitions.size()) - fit.turns_used;
+  fit.iterations = stats.iterations;
+  const double n_res = static_cast<double>(transitions.size() * per);
+  fit.residual_rms = o.sigma_rotation * std::sqrt(2.0 * stats.final_cost / n_res);
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  std::vector<double> c(m * m, 0.0);
+  const double dof = n_res - static_cast<double>(params);
+  const double factor = dof > 0.0 ? 2.0 * stats.final_cost / dof : 1.0;
+  const std::vector<std::pair<const double*, const double*>> cov_blocks = {{k.data(), k.data()}};
+  const bool have_cov =
+      cov.Compute(cov_blocks, &problem) && cov.GetCovarianceBlock(k.data(), k.data(), c.data());
+  Eigen::Vector3d axis_sign = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < m; ++j) {
+    const double sgn = k[j] < 0.0 ? -1.0 : 1.0;
+    const int a = o.gyro_axes[j];
+    if (axis_sign[a] != 0.0 && axis_sign[a] != sgn) {
+      throw CalibrationError("gyroscope: the channels of body axis " + std::to_string(a) +
+                             " came out with opposite signs");
+    }
+    axis_sign[a] = sgn;
+    gyro.channels[j].gain = std::fabs(k[j]);
+    gyro.channels[j].gain_std = have_cov ? std::sqrt(std::max(0.0, c[j * m + j] * factor)) : 0.0;
+  }
+  Eigen::Matrix3d tg = Eigen::Matrix3d::Identity();
+  tg << 1, t[0], t[1], t[2], 1, t[3], t[4], t[5], 1;
+  gyro.misalignment = tg * axis_sign.asDiagonal();
+  return fit;
+}
+
+}  // namespace fusegraph::calib

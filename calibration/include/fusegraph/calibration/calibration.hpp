@@ -1,0 +1,228 @@
+// Offline IMU calibration without a rate table (ALGORITHM §3), with Ceres.
+//
+// Pipeline (calibrate_imu):
+//   1. static intervals (§3.2): windowed variance norm of the accelerometer channels against
+//      m · (noise variance of the initial static period), m searched over 2…10;
+//   2. accelerometer (§3.3): per channel gain k > 0, offset α, thermal β from the interval means
+//      (gravity-norm residuals + agreement of redundant channels), optional misalignment;
+//   3. gyroscope (§3.4): α, β by linear least squares over the static intervals (true rate 0);
+//      gain k (and optional misalignment) from the rotations between consecutive static poses,
+//      compared with the change of the calibrated gravity direction;
+//   4. the threshold m giving the lowest accelerometer cost per interval is kept.
+// Ceres stays out of this header. All functions throw CalibrationError with a message that says
+// what is missing (e.g. "found 4 static intervals, need at least 7").
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fusegraph/imu_calibration.hpp"
+
+namespace fusegraph::calib {
+
+class CalibrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A recorded log held in memory, channel by channel (raw units).
+struct ImuLog {
+  double sample_rate = 0.0;                // Hz
+  std::vector<double> time;                // s, increasing
+  std::vector<std::string> accel_names;    // raw column names
+  std::vector<std::vector<double>> accel;  // [channel][sample]
+  std::vector<std::string> gyro_names;
+  std::vector<std::vector<double>> gyro;  // may be empty (no gyroscope)
+  std::vector<double> temperature;        // °C per sample; empty: constant_temperature
+  double constant_temperature = 25.0;
+  std::vector<std::string> sources;
+  std::size_t missing_rows = 0;  // rows dropped on load for a missing (NaN) cell
+  std::size_t size() const { return time.size(); }
+  double temperature_at(std::size_t i) const {
+    return temperature.empty() ? constant_temperature : temperature[i];
+  }
+};
+
+/// [begin, end) sample range.
+struct Interval {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  std::size_t length() const { return end - begin; }
+};
+
+/// ALGORITHM §3.2.
+struct StaticDetectorOptions {
+  int window = 101;             // samples, centred (odd)
+  double init_duration = 30.0;  // s, initial static period giving the noise variance
+  double min_duration = 1.0;    // s, shortest static interval kept
+  std::vector<double> multipliers = {2, 3, 4, 5, 6, 7, 8, 9, 10};  // threshold = m·var_init
+};
+
+/// Per-sample norm of the per-channel variances over a centred window (O(n) running sums).
+std::vector<double> windowed_variance_norm(const ImuLog& log, int window);
+/// Median of the windowed variance norm over the first `init_duration` seconds (robust to a
+/// short movement inside the initial period). Throws if the log is shorter.
+double initial_variance_norm(const std::vector<double>& var_norm, double sample_rate,
+                             double init_duration);
+/// Runs of samples with var_norm < threshold, at least min_length long.
+std::vector<Interval> static_intervals(const std::vector<double>& var_norm, double threshold,
+                                       std::size_t min_length);
+
+/// Mean raw values of one static interval.
+struct StaticPose {
+  Interval span;
+  std::vector<double> accel;  // mean per accel channel
+  std::vector<double> gyro;   // mean per gyro channel
+  double temperature = 25.0;  // mean °C
+};
+
+/// Limits of the raw values; a sample outside [low, high] (inclusive) is saturated.
+struct Saturation {
+  double low = -1e300;
+  double high = 1e300;
+  bool saturated(double v) const { return v <= low || v >= high; }
+};
+
+enum class ThermalMode { kAuto, kOff, kOn };
+
+/// A stretch of the log [begin, end) s in which the IMU turns a whole number of times and ends
+/// where it started (the Ferraris protocol of the imucal data: 360° about each axis). The gyro
+/// rotation over it must be the identity; this identifies the gain even for turns about the
+/// vertical, which the gravity residual of ALGORITHM §3.4 cannot see. [E]
+struct TurnSegment {
+  double begin = 0.0;
+  double end = 0.0;
+};
+
+struct CalibrationOptions {
+  std::vector<int> accel_axes;        // body axis per accel channel ([0,1,2] or [0,0,1,2])
+  std::vector<double> accel_nominal;  // signed nominal gain per channel (raw per m/s²)
+  std::vector<int> gyro_axes;
+  std::vector<double> gyro_nominal;     // signed nominal gain per channel (raw per rad/s)
+  double gravity = 9.80665;             // m/s²
+  double temperature_reference = 25.0;  // °C
+  bool accel_misalignment = false;      // §3.3 upper-triangular T (3 parameters)
+  bool gyro_misalignment = false;       // 6 off-diagonal terms of the gyro T
+  bool gyro_gain = true;                // estimate k_ω from rotations (else keep the nominal)
+  ThermalMode accel_thermal = ThermalMode::kAuto;
+  ThermalMode gyro_thermal = ThermalMode::kAuto;
+  double thermal_min_spread = 3.0;      // °C of interval temperatures needed to identify β
+  double huber_scale = 3.0;             // in units of σ (residuals are divided by σ)
+  double sigma_gravity = 0.01;          // m/s², expected gravity residual
+  double sigma_rotation = 0.01;         // expected direction residual (rad)
+  std::vector<TurnSegment> gyro_turns;  // known full turns (optional)
+  Saturation accel_saturation;
+  Saturation gyro_saturation;
+  StaticDetectorOptions detector;
+};
+
+/// What the accelerometer solve returns.
+struct AccelFit {
+  ImuSensorCalibration sensor;
+  double cost_per_interval = 0.0;
+  int iterations = 0;
+  std::vector<double> norm_errors;  // |â| − g per pose, m/s² (fused, after misalignment)
+};
+
+/// ALGORITHM §3.3. `poses` are static interval means. Throws if there are too few.
+AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const CalibrationOptions& o);
+
+/// ALGORITHM §3.4.1: gyro offsets (and β) from static means, linear LS.
+ImuSensorCalibration fit_gyro_offsets(const std::vector<StaticPose>& poses,
+                                      const CalibrationOptions& o);
+
+struct GyroGainFit {
+  int transitions_used = 0;
+  int transitions_saturated = 0;
+  int transitions_rejected = 0;  // inconsistent with the gravity change (cut log, bad pose)
+  int turns_used = 0;
+  double residual_rms = 0.0;  // rad (direction residual)
+  int iterations = 0;
+};
+/// ALGORITHM §3.4.2: refines gyro.channels[*].gain (and misalignment) in place from the
+/// rotations between consecutive poses. Needs the calibrated accelerometer `accel`.
+GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& poses,
+                           const ImuSensorCalibration& accel, double temperature_reference,
+                           const CalibrationOptions& o, ImuSensorCalibration& gyro);
+
+/// The whole calibration of one log, with the diagnostics printed in the summary.
+struct CalibrationReport {
+  ImuCalibration calibration;
+  double multiplier = 0.0;  // chosen threshold multiplier m
+  std::size_t intervals = 0;
+  std::size_t distinct_poses = 0;
+  std::size_t saturated_intervals = 0;  // static intervals dropped for saturated samples
+  std::vector<double> norm_errors;      // |a| − g per static pose after calibration, m/s²
+  GyroGainFit gyro_fit;
+  std::vector<Interval> static_spans;
+};
+
+CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o);
+
+/// Interval means, dropping intervals with saturated samples (counted in `saturated`).
+std::vector<StaticPose> pose_means(const ImuLog& log, const std::vector<Interval>& spans,
+                                   const CalibrationOptions& o, std::size_t* saturated);
+
+/// Minimum numbers of intervals and distinct poses for the accelerometer problem of `o`.
+struct Requirement {
+  std::size_t intervals = 0;
+  std::size_t poses = 0;
+};
+Requirement accel_requirement(const CalibrationOptions& o, bool thermal);
+
+}  // namespace fusegraph::calib
+
+namespace fusegraph::calib {
+
+/// One point of an Allan deviation curve.
+struct AllanPoint {
+  double tau = 0.0;          // s
+  double adev = 0.0;         // unit of the signal
+  std::size_t clusters = 0;  // number of overlapping differences averaged
+};
+
+/// Overlapping Allan deviation (ALGORITHM §3.5, IEEE Std 952) of a signal sampled at `rate`,
+/// at cluster sizes m = 1 … (n−1)/2 spaced `per_decade` per decade. O(n) per τ via the integral.
+std::vector<AllanPoint> overlapping_allan_deviation(const std::vector<double>& x, double rate,
+                                                    int per_decade = 10);
+
+/// σ²(τ) = N²/τ + (2 ln2/π)·B² + K²·τ/3: white noise N (unit·√s = unit/√Hz), bias instability
+/// B (unit), random walk K (unit/√s), fitted by non-negative weighted least squares (weights
+/// from the number of clusters behind each point).
+struct AllanFit {
+  double white = 0.0;
+  double bias_instability = 0.0;
+  double random_walk = 0.0;
+};
+AllanFit fit_allan(const std::vector<AllanPoint>& curve);
+
+/// Noise identification of a static log: every channel is converted with `cal` (ALGORITHM §2.2),
+/// its Allan deviation fitted; the sensor's figures are the RMS over its channels (per-channel
+/// noise: the fusion of §2.3 divides it for redundant axes).
+ImuNoise identify_noise(const ImuLog& log, const ImuCalibration& cal);
+
+}  // namespace fusegraph::calib
+
+namespace fusegraph::calib {
+
+/// Which CSV columns hold what (the job's `columns`).
+struct LogColumns {
+  std::vector<std::string> accel;  // raw accelerometer columns, in channel order
+  std::vector<std::string> gyro;   // may be empty
+  std::string temperature;         // °C column; empty: constant_temperature
+  double constant_temperature = 25.0;
+  std::string time;           // time column; empty: sample_rate
+  double time_scale = 1.0;    // time column unit in s (0.001 for ms)
+  double sample_rate = 0.0;   // Hz; required without a time column
+  bool sort_by_time = false;  // rows may come in any order (sorted on load)
+};
+
+/// Reads a log with the framework's CsvReader (plain or .gz). Rows with a missing cell are
+/// dropped and counted; a non-numeric cell is a CsvError naming file, line and column; time
+/// must increase (after sorting if asked). The sample rate is taken from the median time step.
+ImuLog load_imu_log(const std::string& path, const LogColumns& columns);
+
+}  // namespace fusegraph::calib

@@ -1,0 +1,53 @@
+// A calibration job (`fusegraph calibrate JOB.yaml`), documented in calibration/README.md.
+// Parsed with the framework's strict Params: unknown keys, wrong types and bad values are
+// errors naming the job file, line and key; relative paths are relative to the job file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fusegraph/calibration/calibration.hpp"
+
+namespace fusegraph::calib {
+
+struct CalibrationJob {
+  enum class Mode { kCalibrate, kNoise };
+  Mode mode = Mode::kCalibrate;
+  std::string file;               // the job file
+  std::string imu;                // name; empty: each log's file stem
+  std::vector<std::string> logs;  // resolved (globs expanded), in order
+  std::string output;             // folder
+  LogColumns columns;
+  CalibrationOptions options;
+  std::string calibration;  // noise mode: calibration file to convert with (optional)
+  int jobs = 2;             // parallel workers
+};
+
+/// Reads a job file. Throws ConfigError (file:line: key: message); a glob that matches nothing
+/// is an error too.
+CalibrationJob load_calibration_job(const std::string& path);
+
+/// The name of the IMU calibrated from `log` ("<imu>" for one log, else "<imu>_<stem>" or the
+/// log's file stem).
+std::string imu_name(const CalibrationJob& job, const std::string& log);
+
+/// What happened to one log of a batch.
+struct LogOutcome {
+  std::string log;
+  std::string imu;
+  std::string output;  // file written (empty on failure)
+  std::string error;   // empty on success
+  double seconds = 0.0;
+  std::optional<CalibrationReport> report;  // calibrate mode
+  std::optional<ImuNoise> noise;            // noise mode
+  bool ok() const { return error.empty(); }
+};
+
+/// Runs every log of the job on `workers` threads (a failing log is recorded, the others go
+/// on). With `progress`, a one-line counter is redrawn on stderr.
+std::vector<LogOutcome> run_calibration_job(const CalibrationJob& job, int workers, bool progress);
+
+/// One table: log, status, intervals, m, residuals, thermal, time (or the error).
+std::string summary_table(const std::vector<LogOutcome>& outcomes);
+
+}  // namespace fusegraph::calib

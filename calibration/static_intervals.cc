@@ -1,0 +1,111 @@
+// Static-interval detection, ALGORITHM §3.2 [L: imu_tk staticIntervalsDetector].
+#include <algorithm>
+#include <cmath>
+
+#include "fusegraph/calibration/calibration.hpp"
+
+namespace fusegraph::calib {
+
+std::vector<double> windowed_variance_norm(const ImuLog& log, int window) {
+  const std::size_t n = log.size();
+  if (window < 3 || window % 2 == 0) throw CalibrationError("static window must be odd and >= 3");
+  const std::size_t half = static_cast<std::size_t>(window / 2);
+  std::vector<double> var2(n, 0.0);  // sum over channels of var²
+  for (const auto& ch : log.accel) {
+    // Centre each channel on its first value to keep the running sums well conditioned.
+    const double ref = n ? ch[0] : 0.0;
+    std::vector<double> s1(n + 1, 0.0), s2(n + 1, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = ch[i] - ref;
+      s1[i + 1] = s1[i] + d;
+      s2[i + 1] = s2[i] + d * d;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t lo = i >= half ? i - half : 0;
+      const std::size_t hi = std::min(n, i + half + 1);
+      const double m = static_cast<double>(hi - lo);
+      const double mean = (s1[hi] - s1[lo]) / m;
+      const double var = std::max(0.0, (s2[hi] - s2[lo]) / m - mean * mean);
+      var2[i] += var * var;
+    }
+  }
+  for (double& v : var2) v = std::sqrt(v);  // ‖[var_1, …, var_m]‖
+  return var2;
+}
+
+double initial_variance_norm(const std::vector<double>& var_norm, double sample_rate,
+                             double init_duration) {
+  const auto count = static_cast<std::size_t>(std::llround(init_duration * sample_rate));
+  if (count < 10 || count > var_norm.size()) {
+    throw CalibrationError("the log (" + std::to_string(var_norm.size()) +
+                           " samples) is shorter than the initial static period (" +
+                           std::to_string(count) + " samples, init_duration " +
+                           std::to_string(init_duration) + " s)");
+  }
+  std::vector<double> head(var_norm.begin(), var_norm.begin() + static_cast<long>(count));
+  std::nth_element(head.begin(), head.begin() + static_cast<long>(count / 2), head.end());
+  const double median = head[count / 2];
+  if (!(median > 0.0)) {
+    throw CalibrationError(
+        "the initial static period has zero variance (constant or quantised signal)");
+  }
+  return median;
+}
+
+std::vector<Interval> static_intervals(const std::vector<double>& var_norm, double threshold,
+                                       std::size_t min_length) {
+  std::vector<Interval> out;
+  std::size_t start = 0;
+  bool inside = false;
+  for (std::size_t i = 0; i <= var_norm.size(); ++i) {
+    const bool quiet = i < var_norm.size() && var_norm[i] < threshold;
+    if (quiet && !inside) {
+      start = i;
+      inside = true;
+    } else if (!quiet && inside) {
+      if (i - start >= min_length) out.push_back({start, i});
+      inside = false;
+    }
+  }
+  return out;
+}
+
+std::vector<StaticPose> pose_means(const ImuLog& log, const std::vector<Interval>& spans,
+                                   const CalibrationOptions& o, std::size_t* saturated) {
+  std::vector<StaticPose> poses;
+  std::size_t dropped = 0;
+  for (const Interval& s : spans) {
+    StaticPose p;
+    p.span = s;
+    bool bad = false;
+    const double n = static_cast<double>(s.length());
+    for (const auto& ch : log.accel) {
+      double sum = 0.0;
+      for (std::size_t i = s.begin; i < s.end; ++i) {
+        if (o.accel_saturation.saturated(ch[i]) || !std::isfinite(ch[i])) bad = true;
+        sum += ch[i];
+      }
+      p.accel.push_back(sum / n);
+    }
+    for (const auto& ch : log.gyro) {
+      double sum = 0.0;
+      for (std::size_t i = s.begin; i < s.end; ++i) {
+        if (o.gyro_saturation.saturated(ch[i]) || !std::isfinite(ch[i])) bad = true;
+        sum += ch[i];
+      }
+      p.gyro.push_back(sum / n);
+    }
+    double t = 0.0;
+    for (std::size_t i = s.begin; i < s.end; ++i) t += log.temperature_at(i);
+    p.temperature = t / n;
+    if (bad || !std::isfinite(p.temperature)) {
+      ++dropped;
+      continue;
+    }
+    poses.push_back(std::move(p));
+  }
+  if (saturated) *saturated = dropped;
+  return poses;
+}
+
+}  // namespace fusegraph::calib

@@ -1,0 +1,5 @@
+# Calibration library (calibration/): synthetic recovery, real data (../shared/data), bad input.
+fusegraph_add_test(calib_synthetic_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/calib_synthetic_test.cc
+  LIBRARIES calibration)
+fusegraph_add_test(calib_imucal_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/calib_imucal_test.cc
+  LIBRARIES calibration)

@@ -1,0 +1,143 @@
+// Synthetic recovery with known truth (issue 4): k within 1e-4 relative, α within 1e-3 of full
+// scale (1 g, or 1 rad/s for the gyro, in raw units), β within 2 %; and the bad-input errors.
+#include "calib_synthetic.hpp"
+
+#include <gtest/gtest.h>
+
+using fusegraph::calib::CalibrationError;
+using fusegraph::calib::CalibrationReport;
+
+namespace {
+
+void expect_recovered(const std::vector<synthetic::Channel>& truth,
+                      const fusegraph::ImuSensorCalibration& got, double full_scale,
+                      double gain_tol, const char* what) {
+  ASSERT_EQ(got.channels.size(), truth.size());
+  for (std::size_t j = 0; j < truth.size(); ++j) {
+    const auto& t = truth[j];
+    const auto& c = got.channels[j];
+    const double gain_err = std::fabs(c.gain / t.gain - 1.0);
+    const double off_err = std::fabs(c.offset - t.offset) / (t.gain * full_scale);
+    const double th_err = std::fabs(c.thermal / t.thermal - 1.0);
+    EXPECT_LT(gain_err, gain_tol) << what << " channel " << j << " gain " << c.gain;
+    EXPECT_LT(off_err, 1e-3) << what << " channel " << j << " offset " << c.offset;
+    EXPECT_LT(th_err, 0.02) << what << " channel " << j << " thermal " << c.thermal;
+    EXPECT_TRUE(c.thermal_identified);
+    // The reported 1σ must be honest: the true error within 5σ.
+    EXPECT_LT(std::fabs(c.gain - t.gain), 5 * c.gain_std + 1e-12) << what << " " << j;
+    EXPECT_GT(c.gain_std, 0.0);
+    std::printf(
+        "%s ch%zu: gain rel err %.2e (std %.2e), offset err %.2e FS, thermal rel err %.2e\n", what,
+        j, gain_err, c.gain_std / t.gain, off_err, th_err);
+  }
+  EXPECT_TRUE(got.misalignment.isApprox(Eigen::Matrix3d::Identity(), 1e-9));
+}
+
+void run_recovery(const synthetic::Truth& truth, const char* name) {
+  const auto log = synthetic::generate(truth);
+  const auto o = synthetic::options_for(truth);
+  const CalibrationReport r = fusegraph::calib::calibrate_imu(log, o);
+  std::printf(
+      "%s: m = %g, %zu intervals, %zu distinct poses, accel rms %.2e m/s^2, "
+      "gyro dir rms %.2e rad over %d transitions\n",
+      name, r.multiplier, r.intervals, r.distinct_poses, r.calibration.accelerometer.residual_rms,
+      r.gyro_fit.residual_rms, r.gyro_fit.transitions_used);
+  EXPECT_EQ(r.intervals, 1 + truth.temperatures.size() * truth.poses_per_temperature);
+  expect_recovered(truth.accel, r.calibration.accelerometer, truth.gravity, 1e-4, "accel");
+  expect_recovered(truth.gyro, r.calibration.gyroscope, 1.0, 1e-3, "gyro");
+  for (double e : r.norm_errors) EXPECT_LT(std::fabs(e), 0.01);
+  EXPECT_NEAR(*r.calibration.temperature_min, 10.0, 1e-12);
+  EXPECT_NEAR(*r.calibration.temperature_max, 40.0, 1e-12);
+}
+
+}  // namespace
+
+TEST(CalibSynthetic, Seed4LayoutRecoversTruth) { run_recovery(synthetic::seed4_truth(), "seed4"); }
+
+TEST(CalibSynthetic, TriadRecoversTruth) { run_recovery(synthetic::triad_truth(), "triad"); }
+
+TEST(CalibSynthetic, OneTemperatureFixesThermalToZeroAndSaysSo) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  truth.temperatures = {25.0, 25.0};
+  for (auto& c : truth.accel) c.thermal = 0.0;
+  const auto r =
+      fusegraph::calib::calibrate_imu(synthetic::generate(truth), synthetic::options_for(truth));
+  for (const auto& c : r.calibration.accelerometer.channels) {
+    EXPECT_FALSE(c.thermal_identified);
+    EXPECT_EQ(c.thermal, 0.0);
+    EXPECT_EQ(c.thermal_std, 0.0);
+  }
+  for (std::size_t j = 0; j < truth.accel.size(); ++j) {
+    EXPECT_LT(std::fabs(r.calibration.accelerometer.channels[j].gain / truth.accel[j].gain - 1),
+              1e-4);
+  }
+  for (const auto& c : r.calibration.gyroscope.channels) EXPECT_FALSE(c.thermal_identified);
+}
+
+TEST(CalibSynthetic, FlippedGyroGoesIntoTheMisalignment) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  for (auto& c : truth.gyro) c.gain = -c.gain;  // the gyro axes point the other way
+  auto o = synthetic::options_for(truth);
+  for (auto& k : o.gyro_nominal) k = std::fabs(k);  // and the datasheet does not say so
+  const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+  EXPECT_TRUE(r.calibration.gyroscope.misalignment.isApprox(-Eigen::Matrix3d::Identity(), 1e-9));
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(std::fabs(r.calibration.gyroscope.channels[j].gain / -truth.gyro[j].gain - 1), 1e-3);
+  }
+}
+
+TEST(CalibBadInput, TooFewPosesSaysHowManyAreNeeded) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  truth.temperatures = {25.0};
+  truth.poses_per_temperature = 4;  // with the initial period: 5 intervals, 6 parameters
+  try {
+    fusegraph::calib::calibrate_imu(synthetic::generate(truth), synthetic::options_for(truth));
+    FAIL() << "calibrated from 5 intervals";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("found 5 usable static intervals"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("needs at least 6"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CalibBadInput, NoStaticInterval) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  truth.temperatures = {25.0};
+  truth.init_s = 0.0;
+  truth.hold_s = 0.0;  // it never stops moving
+  auto o = synthetic::options_for(truth);
+  o.detector.init_duration = 2.0;
+  try {
+    fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+    FAIL();
+  } catch (const CalibrationError& e) {
+    std::printf("no static interval: %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("static interval"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CalibBadInput, SaturatedIntervalsAreDroppedAndReported) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  truth.temperatures = {25.0};
+  // Raw values clip at 2000 counts: the +z face (214.8·9.8 − 29 ≈ 2077) saturates.
+  truth.saturation = 2000.0;
+  auto o = synthetic::options_for(truth);
+  o.accel_saturation = {-2000.0, 2000.0};
+  o.gyro_saturation = {-2000.0, 2000.0};
+  try {
+    const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+    // If it succeeds, the saturated poses must not have been used.
+    std::printf("saturation: %zu intervals dropped, %zu kept\n", r.saturated_intervals,
+                r.intervals);
+    EXPECT_GT(r.saturated_intervals, 0u);
+    for (double e : r.norm_errors) EXPECT_LT(std::fabs(e), 0.01);
+  } catch (const CalibrationError& e) {
+    std::printf("saturation: %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("saturated"), std::string::npos) << e.what();
+  }
+  // Without the limits the clipped values are used: the fit is visibly wrong.
+  o.accel_saturation = {};
+  o.gyro_saturation = {};
+  const auto bad = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+  EXPECT_GT(bad.calibration.accelerometer.residual_rms, 0.01);
+}
