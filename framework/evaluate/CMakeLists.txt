@@ -1,0 +1,12 @@
+# Error metrics against ground truth (BROAD metric, Euler errors, QRI detection, NIS consistency)
+# and `fusegraph evaluate`.
+add_library(evaluate STATIC src/metrics.cc src/trial.cc)
+add_library(fusegraph::evaluate ALIAS evaluate)
+target_include_directories(evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(evaluate PUBLIC framework)
+target_compile_options(evaluate PRIVATE ${FUSEGRAPH_WARNINGS})
+
+add_library(evaluate_cli STATIC cli_evaluate.cc)
+target_link_libraries(evaluate_cli PUBLIC evaluate CLI11::CLI11)
+target_include_directories(evaluate_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli)
+target_compile_options(evaluate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
