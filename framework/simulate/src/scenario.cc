@@ -67,6 +67,9 @@ void parse_walking(const Params& p, WalkingMotionConfig& w) {
   }
   w.dynamic_band_lo = band[0];
   w.dynamic_band_hi = band[1];
+  w.transition = p.number("transition", w.transition,
+                          "onset and offset time of the dynamic acceleration in each dynamic phase",
+                          Check::positive(), "s");
   w.micro_accel = p.number("micro_accel", w.micro_accel,
                            "bound per axis of the quasi-static micro-acceleration",
                            Check::nonnegative(), "m/s²");

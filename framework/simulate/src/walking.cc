@@ -127,9 +127,12 @@ Eigen::Vector3d WalkingTrajectory::world_acceleration(double t) const {
   const Eigen::Vector3d forward(std::cos(yaw), std::sin(yaw), 0.0);
   const Eigen::Vector3d left(-std::sin(yaw), std::cos(yaw), 0.0);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  // §8.1: gait harmonics and band-limited noise under a sin² envelope of the dynamic phase.
+  // §8.1: gait harmonics and band-limited noise; the envelope rises over `transition` after the
+  // quasi-static phase and falls over `transition` before the next one (smooth steps).
   const double s = std::clamp((t - c.qs_end) / (c.end - c.qs_end), 0.0, 1.0);
-  const double envelope = std::pow(std::sin(M_PI * s), 2);
+  const double ramp = std::max(config_.transition, 1e-9);
+  const double envelope = smooth_step(std::min(1.0, (t - c.qs_end) / ramp)) *
+                          smooth_step(std::min(1.0, (c.end - t) / ramp));
   const Eigen::Vector3d harmonic =
       config_.gait_accel * (std::sin(2.0 * kTwoPi * s) * up + std::sin(kTwoPi * s) * forward +
                             0.5 * std::sin(kTwoPi * s + lateral_phase_) * left);

@@ -13,7 +13,7 @@
 //   motion: {gait_period: 1.2, period_jitter: 0, quasi_static_fraction: 0.4, sway_roll_deg: 4,
 //            sway_pitch_deg: 3, slow_tilt_deg: 1.5, slow_period: 20, initial_yaw_deg: 0,
 //            yaw_amplitude_deg: 30, yaw_period: 60, gait_accel: 1.0, dynamic_accel_std: 1.5,
-//            dynamic_band: [1, 8], micro_accel: 0.02,
+//            dynamic_band: [1, 8], transition: 0.1, micro_accel: 0.02,
 //            heel_strike: {enabled: false, min: 10, max: 30, duration: 0.02}}   # walking only
 //   session: {initial_static: 30, hold: 3, rotation_time: 2, soak: 10,
 //             poses_per_temperature: 12, temperatures: [10, 25, 40], rotation_accel: 0.3}

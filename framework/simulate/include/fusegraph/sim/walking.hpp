@@ -3,7 +3,8 @@
 // Gait: consecutive cycles of period T_c (optionally jittered per cycle). Each cycle starts with a
 // quasi-static phase (fraction λ_qs of the cycle: double support, only micro-acceleration) and
 // ends with a dynamic phase (swing and weight transfer): gait harmonics and band-limited noise
-// under a sin² envelope, plus an optional heel-strike half-sine pulse near the end of the phase.
+// under an envelope that rises and falls smoothly over `transition` seconds at each end of the
+// phase (1 in between), plus an optional heel-strike half-sine pulse near the end of the phase.
 // Orientation: torso roll and pitch sway at the gait frequency plus slow components, and a slow
 // yaw sinusoid — all sums of sinusoids, so their derivatives are analytic.
 #pragma once
@@ -32,6 +33,7 @@ struct WalkingMotionConfig {
   double dynamic_accel_std = 1.5;  // m/s², band-limited noise in dynamic phases
   double dynamic_band_lo = 1.0;    // Hz
   double dynamic_band_hi = 8.0;    // Hz
+  double transition = 0.1;         // s, smooth onset/offset of the dynamic acceleration
   bool heel_strike = false;
   double heel_strike_min = 10.0;       // m/s², pulse peak
   double heel_strike_max = 30.0;       // m/s²
