@@ -25,6 +25,7 @@ void CsvSource::configure(const Params& p, Ports& ports) {
   if (rate_ && p.has("time")) p.fail("rate", "give either 'time' (a column) or 'rate', not both");
   time_scale_ = p.number("time_scale", 1.0, "seconds per unit of the time column (0.001 for ms)",
                          Check::positive(), "s");
+  delimiter_ = p.text("delimiter", ",", "cell separator", {",", ";", "\t", "|"})[0];
   skip_bad_rows_ = p.boolean("skip_bad_rows", false,
                              "skip and count malformed rows instead of stopping the run");
   start_time_ =
@@ -88,6 +89,7 @@ void CsvSource::configure(const Params& p, Ports& ports) {
 void CsvSource::start() {
   CsvReadOptions options;
   options.skip_bad_rows = skip_bad_rows_;
+  options.delimiter = delimiter_;
   reader_ = std::make_unique<CsvReader>(path_, options);
   std::vector<int> selection;
   const auto lookup = [&](const std::string& column, const Location& where,

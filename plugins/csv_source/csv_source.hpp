@@ -7,6 +7,7 @@
 //       time: t                             # time column (default "t"), or instead:
 //       # rate: 200                         #   sample rate (Hz) of a file without time column
 //       time_scale: 1.0                     # seconds per unit of the time column (0.001: ms)
+//       delimiter: ","                      # cell separator: "," ";" "\t" or "|"
 //       skip_bad_rows: false                # skip and count malformed rows instead of failing
 //       start: 10.0                         # optional: first time delivered (s)
 //       stop: 70.0                          # optional: the run ends after this time (s)
@@ -83,6 +84,7 @@ class CsvSource final : public Source {
   Location time_where_;
   std::optional<double> rate_;
   double time_scale_ = 1.0;
+  char delimiter_ = ',';
   bool skip_bad_rows_ = false;
   std::optional<double> start_time_, stop_time_;
   std::vector<std::unique_ptr<Output>> outputs_;  // handles must not move once declared

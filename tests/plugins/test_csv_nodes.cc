@@ -163,6 +163,23 @@ connections:
   EXPECT_EQ(slurp(out_), "t,att.roll,att.pitch,att.yaw,q.w,q.x,q.y,q.z\n1,0.1,0.2,0.3,1,0,0,0\n");
 }
 
+TEST_F(CsvNodes, SemicolonAndTabDelimiters) {
+  for (const std::string d : {";", "\t"}) {
+    const auto in = file("in.csv", "t" + d + "x\n0" + d + "1.5\n1" + d + "-2\n");
+    Graph g = build(R"(nodes:
+  src: {type: csv_source, params: {path: )" +
+                    in + R"(, delimiter: ")" + (d == ";" ? ";" : "\\t") +
+                    R"(", outputs: {x: {type: scalar, columns: [x]}}}}
+  out: {type: csv_sink, params: {path: )" +
+                    out_ + R"(, inputs: [x]}}
+connections:
+  - src.x -> out.x
+)");
+    g.run();
+    EXPECT_EQ(slurp(out_), "t,x\n0,1.5\n1,-2\n") << (d == ";" ? "semicolon" : "tab");
+  }
+}
+
 TEST_F(CsvNodes, NonIncreasingTimestampsAreSkippedAndCounted) {
   const auto in = file("in.csv", "t,x\n0,1\n1,2\n1,3\n0.5,4\n,5\n2,6\n");
   Graph g = build(R"(nodes:
