@@ -186,5 +186,37 @@ TEST(EvalTrial, CliRunsAPipelinePerRecordingAndPrintsTheTable) {
   EXPECT_GT(rep.value(1), 10000);
 }
 
+TEST(EvalTrial, CliScoresSimulatorLabelsThroughAPipeline) {
+  const std::string bin = std::string(FUSEGRAPH_BINARY_DIR) + "/bin/fusegraph";
+  Dir dir;
+  // The simulator's truth file as the recording (it has qw..qz, so it is its own truth), piped
+  // through csv_source → csv_sink: the quaternion and the label come back unchanged, so the
+  // scores must be perfect — this checks the quasi_static pairing and the QRI columns end to end.
+  const std::string sim_cmd = bin + " simulate " + std::string(FUSEGRAPH_SOURCE_DIR) +
+                              "/configs/scenarios/fast_walk_impacts.yaml --out " + dir.file("sim") +
+                              " > /dev/null";
+  ASSERT_EQ(std::system(sim_cmd.c_str()), 0) << sim_cmd;
+  const std::string config = dir.file("labels.yaml");
+  std::ofstream(config) << "nodes:\n"
+                           "  src: {type: csv_source, params: {path: x.csv, outputs: {\n"
+                           "    q: {type: quaternion, columns: [qw, qx, qy, qz]},\n"
+                           "    qri: {type: flag, columns: [quasi_static]}}}}\n"
+                           "  sink: {type: csv_sink, params: {path: y.csv, inputs: [q, qri]}}\n"
+                           "connections:\n  - src.q -> sink.q\n  - src.qri -> sink.qri\n";
+  const std::string report = dir.file("report.csv");
+  const std::string cmd = bin + " evaluate " + config + " --data " +
+                          dir.file("sim/fast_walk_impacts_truth.csv") + " --out " +
+                          dir.file("out") + " --report " + report + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  CsvReader rep(report);
+  rep.select({rep.column("samples"), rep.column("incl RMSE"), rep.column("QRI prec"),
+              rep.column("QRI recall")});
+  ASSERT_TRUE(rep.next());
+  EXPECT_EQ(rep.value(0), 60000);
+  EXPECT_LT(rep.value(1), 1e-9);
+  EXPECT_EQ(rep.value(2), 1.0);
+  EXPECT_EQ(rep.value(3), 1.0);
+}
+
 }  // namespace
 }  // namespace fusegraph::eval
