@@ -79,6 +79,25 @@ void BM_CsvRead15Columns(benchmark::State& s) { read_file(s, false, false); }
 void BM_CsvRead15ColumnsGzip(benchmark::State& s) { read_file(s, false, true); }
 void BM_CsvRead15ColumnsFullPrecision(benchmark::State& s) { read_file(s, true, false); }
 
+/// A real log: BROAD trial 02 (gzip, 15 columns, 53240 rows at 285.7 Hz).
+void BM_CsvReadBroadTrialGzip(benchmark::State& state) {
+  const std::string path =
+      std::string(FUSEGRAPH_SHARED_DATA_DIR) + "/broad/02_undisturbed_slow_rotation_B.csv.gz";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("real data not found: " + path).c_str());
+    return;
+  }
+  std::int64_t rows = 0;
+  double checksum = 0.0;
+  for (auto _ : state) {
+    fusegraph::CsvReader r(path);
+    while (r.next()) checksum += r.value(4);
+    rows += r.rows();
+    benchmark::DoNotOptimize(checksum);
+  }
+  state.SetItemsProcessed(rows);
+}
+
 void BM_CsvWrite15Columns(benchmark::State& state) {
   const bool gzip = state.range(0) != 0;
   const std::string path =
@@ -149,6 +168,7 @@ BENCHMARK(BM_GraphCsvSourceToSink)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvRead15Columns)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvRead15ColumnsGzip)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvRead15ColumnsFullPrecision)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CsvReadBroadTrialGzip)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsvWrite15Columns)->Arg(0)->Arg(1)->ArgName("gzip")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
