@@ -169,34 +169,78 @@ Eigen::Quaternion<T> propagate_attitude(const Eigen::Quaternion<T>& q, const Vec
   return out;
 }
 
-/// Euler-rate matrix E(θ): θ̇ = E(θ)·ω_b (ALGORITHM §1.2), pitch clamped to kMaxPitch.
+/// sin and cos of the roll θ1 and of the pitch θ2 clamped to ±kMaxPitch: all the trigonometry
+/// that E(θ), E⁻¹(θ) and J(θ̄) need. Filters compute it once per step (from the Euler angles, or
+/// from a rotation matrix with no trigonometric call at all) and build E, E⁻¹ and J from it.
 template <typename T>
-Mat3<T> euler_rate_matrix(const Vec3<T>& e) {
+struct RollPitchTrig {
+  T s1, c1, s2, c2;
+};
+
+/// RollPitchTrig of Euler angles (pitch clamped to kMaxPitch).
+template <typename T>
+RollPitchTrig<T> roll_pitch_trig(const Vec3<T>& e) {
   using std::cos;
   using std::sin;
   const T p = clamp_pitch(e[1]);
-  const T c1 = cos(e[0]), s1 = sin(e[0]);
-  const T c2 = cos(p), t2 = sin(p) / cos(p);
+  return {sin(e[0]), cos(e[0]), sin(p), cos(p)};
+}
+
+/// RollPitchTrig of the ZYX angles of a sensor→world rotation matrix, from its last row
+/// [−sinθ2, cosθ2·sinθ1, cosθ2·cosθ1] (no trigonometric call, except at gimbal lock where roll
+/// follows matrix_to_euler). Equals roll_pitch_trig(matrix_to_euler(r)) to rounding.
+inline RollPitchTrig<double> roll_pitch_trig(const Mat3<double>& r) {
+  const double c2_abs = std::sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
+  double s1, c1;
+  if (c2_abs < 1e-12) {
+    const double roll = std::atan2(-r(1, 2), r(1, 1));
+    s1 = std::sin(roll);
+    c1 = std::cos(roll);
+  } else {
+    s1 = r(2, 1) / c2_abs;
+    c1 = r(2, 2) / c2_abs;
+  }
+  const double n = std::sqrt(r(2, 0) * r(2, 0) + c2_abs * c2_abs);
+  double s2 = -r(2, 0) / n, c2 = c2_abs / n;
+  static const double s_max = std::sin(kMaxPitch), c_max = std::cos(kMaxPitch);
+  if (c2 < c_max) {  // |θ2| > kMaxPitch: clamp like clamp_pitch
+    s2 = s2 < 0.0 ? -s_max : s_max;
+    c2 = c_max;
+  }
+  return {s1, c1, s2, c2};
+}
+
+/// E(θ) from RollPitchTrig (ALGORITHM §1.2).
+template <typename T>
+Mat3<T> euler_rate_matrix(const RollPitchTrig<T>& t) {
+  const T t2 = t.s2 / t.c2;
   Mat3<T> m;
-  m << T(1), s1 * t2, c1 * t2,  //
-      T(0), c1, -s1,            //
-      T(0), s1 / c2, c1 / c2;
+  m << T(1), t.s1 * t2, t.c1 * t2,  //
+      T(0), t.c1, -t.s1,            //
+      T(0), t.s1 / t.c2, t.c1 / t.c2;
   return m;
+}
+
+/// E(θ)⁻¹ from RollPitchTrig (ALGORITHM §1.2).
+template <typename T>
+Mat3<T> euler_rate_matrix_inverse(const RollPitchTrig<T>& t) {
+  Mat3<T> m;
+  m << T(1), T(0), -t.s2,       //
+      T(0), t.c1, t.s1 * t.c2,  //
+      T(0), -t.s1, t.c1 * t.c2;
+  return m;
+}
+
+/// Euler-rate matrix E(θ): θ̇ = E(θ)·ω_b (ALGORITHM §1.2), pitch clamped to kMaxPitch.
+template <typename T>
+Mat3<T> euler_rate_matrix(const Vec3<T>& e) {
+  return euler_rate_matrix<T>(roll_pitch_trig<T>(e));
 }
 
 /// E(θ)⁻¹: ω_b = E⁻¹·θ̇ (ALGORITHM §1.2), the same pitch clamp as euler_rate_matrix.
 template <typename T>
 Mat3<T> euler_rate_matrix_inverse(const Vec3<T>& e) {
-  using std::cos;
-  using std::sin;
-  const T p = clamp_pitch(e[1]);
-  const T c1 = cos(e[0]), s1 = sin(e[0]);
-  const T c2 = cos(p), s2 = sin(p);
-  Mat3<T> m;
-  m << T(1), T(0), -s2,   //
-      T(0), c1, s1 * c2,  //
-      T(0), -s1, c1 * c2;
-  return m;
+  return euler_rate_matrix_inverse<T>(roll_pitch_trig<T>(e));
 }
 
 /// E_12(θ): the roll and pitch rows of E (ALGORITHM §1.2).
@@ -236,17 +280,18 @@ Vec2<T> tilt_from_specific_force(const Vec3<T>& f) {
 ///   [ −cosθ2/g   −sinθ2 sinθ1/g     −sinθ2 cosθ1/g   ]
 /// Used for the tilt covariance R_tilt = J Σ_a Jᵀ.
 template <typename T>
-Eigen::Matrix<T, 2, 3> tilt_jacobian(const Vec3<T>& e, double gravity) {
-  using std::cos;
-  using std::sin;
-  const T p = clamp_pitch(e[1]);
-  const T c1 = cos(e[0]), s1 = sin(e[0]);
-  const T c2 = cos(p), s2 = sin(p);
+Eigen::Matrix<T, 2, 3> tilt_jacobian(const RollPitchTrig<T>& t, double gravity) {
   const T g(gravity);
   Eigen::Matrix<T, 2, 3> j;
-  j << T(0), c1 / (g * c2), -s1 / (g * c2),  //
-      -c2 / g, -s2 * s1 / g, -s2 * c1 / g;
+  j << T(0), t.c1 / (g * t.c2), -t.s1 / (g * t.c2),  //
+      -t.c2 / g, -t.s2 * t.s1 / g, -t.s2 * t.c1 / g;
   return j;
+}
+
+/// J(θ̄) from Euler angles (see above).
+template <typename T>
+Eigen::Matrix<T, 2, 3> tilt_jacobian(const Vec3<T>& e, double gravity) {
+  return tilt_jacobian<T>(roll_pitch_trig<T>(e), gravity);
 }
 
 /// Skew-symmetric cross-product matrix: [v]× w = v × w.
