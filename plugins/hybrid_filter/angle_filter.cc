@@ -19,6 +19,8 @@ void AngleFilter::initialize(const Eigen::Vector3d& euler) {
     euler_(1) = std::clamp(euler_(1), -kMaxPitch, kMaxPitch);
   }
   sync_quaternion();
+  trig_ = rotation::roll_pitch_trig<double>(euler_);
+  trig_pred_ = trig_;
   p_ = config_.p0 * Eigen::Matrix2d::Identity();
   innovation_.setZero();
   s_.setZero();
@@ -30,13 +32,57 @@ void AngleFilter::initialize(const Eigen::Vector3d& euler) {
 
 void AngleFilter::sync_quaternion() { q_ = rotation::euler_to_quaternion<double>(euler_); }
 
+void AngleFilter::finish_step() {
+  if (config_.propagation == Propagation::kExact) {
+    trig_ = rotation::roll_pitch_trig(q_.toRotationMatrix());
+  } else {
+    trig_ = rotation::roll_pitch_trig<double>(euler_);
+  }
+}
+
+namespace {
+// Angle wrapped to (−π, π] for |a| < 3π (innovations and corrected roll: one revolution at most),
+// without the cost of std::remainder.
+inline double wrap_small(double a) {
+  constexpr double kPi = std::numbers::pi;
+  if (a > kPi) return a - 2.0 * kPi;
+  if (a <= -kPi) return a + 2.0 * kPi;
+  return a;
+}
+
+// [cos(x), sin(x)] for the half angles of small corrections: a Taylor series below 1e-2 (error
+// < x⁸/8! ≈ 2e-21), std:: functions above.
+inline void half_angle(double angle, double& c, double& s) {
+  const double x = 0.5 * angle, x2 = x * x;
+  if (std::abs(x) < 1e-2) {
+    c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
+  } else {
+    c = std::cos(x);
+    s = std::sin(x);
+  }
+}
+}  // namespace
+
+void AngleFilter::apply_roll_pitch_correction(const Eigen::Vector2d& delta) {
+  double ca, sa, cb, sb;
+  half_angle(delta(1), ca, sa);  // δ2 about Rx(−θ1)·ŷ = (0, cosθ1, −sinθ1)
+  half_angle(delta(0), cb, sb);  // δ1 about x̂
+  const Eigen::Quaterniond qa(ca, 0.0, sa * trig_pred_.c1, -sa * trig_pred_.s1);
+  const Eigen::Quaterniond qb(cb, sb, 0.0, 0.0);
+  q_ = q_ * qa * qb;
+  q_.normalize();
+}
+
 void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,
                           const Eigen::Matrix2d& p_d) {
   const double t = config_.period;
   if (config_.propagation == Propagation::kExact) {
     // Exact attitude propagation (ALGORITHM §13.2): quaternion exponential of ω_c·T.
     q_ = rotation::propagate_attitude<double>(q_, omega_c, t);
-    euler_ = rotation::quaternion_to_euler<double>(q_);
+    const Eigen::Matrix3d r = q_.toRotationMatrix();
+    euler_ = rotation::matrix_to_euler<double>(r);
+    trig_pred_ = rotation::roll_pitch_trig(r);
   } else {
     // The seed's forward-Euler Euler-angle update (§1.2, §5.5): θ⁺ = θ + T·E(θ̄)·ω_c.
     euler_ += t * (e * omega_c);
@@ -59,31 +105,39 @@ bool AngleFilter::update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double
   const double qs = config_.sigma_qs / config_.gravity;
   r.diagonal().array() += qs * qs;
   Eigen::Vector2d x = euler_.head<2>();
-  ws_.innovation() = Eigen::Vector2d(wrap_angle(tilt(0) - x(0)), tilt(1) - x(1));
+  ws_.innovation() = Eigen::Vector2d(wrap_small(tilt(0) - x(0)), tilt(1) - x(1));
   innovation_ = ws_.innovation();
   updated_ = ws_.update_with_innovation(x, p_, Eigen::Matrix2d::Identity(), r);
   s_ = ws_.S();
   if (!updated_) {
     ++refused_;
     nis_ = 0.0;
+    finish_step();
     return false;
   }
   gain_ = ws_.gain();
   nis_ = ws_.nis();
-  euler_(0) = wrap_angle(x(0));
-  euler_(1) = x(1);
+  Eigen::Vector2d delta = x - euler_.head<2>();
   if (config_.propagation == Propagation::kEuler) {
-    euler_(1) = std::clamp(euler_(1), -kMaxPitch, kMaxPitch);
+    euler_(0) = wrap_angle(x(0));
+    euler_(1) = std::clamp(x(1), -kMaxPitch, kMaxPitch);
+    sync_quaternion();
   } else {
-    euler_(1) = std::clamp(euler_(1), -std::numbers::pi / 2, std::numbers::pi / 2);
+    // Keep the pitch within [−π/2, π/2] (the ZYX range), then rotate q by the correction.
+    constexpr double kHalfPi = std::numbers::pi / 2;
+    delta(1) = std::clamp(x(1), -kHalfPi, kHalfPi) - euler_(1);
+    apply_roll_pitch_correction(delta);
+    euler_(0) = wrap_small(euler_(0) + delta(0));
+    euler_(1) += delta(1);
   }
-  sync_quaternion();
+  finish_step();
   return true;
 }
 
 void AngleFilter::skip() {
   updated_ = false;
   nis_ = 0.0;
+  finish_step();
 }
 
 }  // namespace fusegraph::hybrid

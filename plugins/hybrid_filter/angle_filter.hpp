@@ -23,6 +23,7 @@
 #include <numbers>
 
 #include "fusegraph/kalman.hpp"
+#include "fusegraph/rotation.hpp"
 
 namespace fusegraph::hybrid {
 
@@ -63,6 +64,9 @@ class AngleFilter {
   void skip();
 
   const Eigen::Vector3d& euler() const { return euler_; }
+  /// sin/cos of roll and (clamped) pitch of the a-posteriori attitude: the linearisation point
+  /// θ̄ of the next step (E, E⁻¹, J are built from it without further trigonometry).
+  const rotation::RollPitchTrig<double>& trig() const { return trig_; }
   const Eigen::Quaterniond& quaternion() const { return q_; }
   const Eigen::Matrix2d& covariance() const { return p_; }
   const Eigen::Vector2d& innovation() const { return innovation_; }
@@ -75,9 +79,15 @@ class AngleFilter {
 
  private:
   void sync_quaternion();
+  void finish_step();
+  // Exact mode: q ← q ⊗ [qx(−θ1) qy(δ2) qx(θ1)] ⊗ qx(δ1), whose ZYX angles are exactly
+  // (θ1 + δ1, θ2 + δ2, θ3): the F3 roll/pitch correction without rebuilding q from angles.
+  void apply_roll_pitch_correction(const Eigen::Vector2d& delta);
   AngleFilterConfig config_;
   Eigen::Vector3d euler_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  rotation::RollPitchTrig<double> trig_{0.0, 1.0, 0.0, 1.0};
+  rotation::RollPitchTrig<double> trig_pred_{0.0, 1.0, 0.0, 1.0};  // of θ⁻ (exact mode)
   Eigen::Matrix2d p_ = Eigen::Matrix2d::Identity();
   kalman::KalmanWorkspace<2, 2> ws_;
   Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();

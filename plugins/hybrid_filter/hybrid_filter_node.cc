@@ -139,9 +139,9 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
   ports.output("drift_nis", types::kScalar, drift_nis_out_, "F2 NIS (0 when no update)");
   ports.output("gamma_theta", types::kFlag, gamma_theta_out_, "γ_θ: F3 updated");
   ports.output("gamma_d", types::kFlag, gamma_d_out_, "γ_d: F2 updated");
-  ports.output("gamma_f", types::kFlag, gamma_f_out_, "γ_f used (0: forgetting)");
-  ports.output("gamma_aew", types::kFlag, gamma_aew_out_, "γ_aew used");
-  ports.output("window", types::kScalar, window_out_, "window n used, samples");
+  ports.output("gamma_f_used", types::kFlag, gamma_f_out_, "γ_f used (0: forgetting)");
+  ports.output("gamma_aew_used", types::kFlag, gamma_aew_out_, "γ_aew used");
+  ports.output("window_used", types::kScalar, window_out_, "window n used, samples");
 }
 
 void HybridFilterNode::start() {

@@ -3,21 +3,21 @@
 // hybrid::HybridOrientationEstimator. `mode: standard` is the seed's standard KF (baseline B2 of
 // §8.1: γ_θ ≡ 1, no F2), so configs/standard_kf.yaml uses the same node.
 //
-// Inputs:   gyro       vector3    rad/s (non-finite → step skipped, counted)
-//           accel      vector3    m/s² specific force (non-finite → no update this step, counted)
-//           qri        flag       from gravity_monitor (mode hybrid only)
-//           gamma_f    flag       optional (hybrid): from gravity_monitor; unconnected → 0 on QRI
-//           0→1 gamma_aew  flag       optional (hybrid): from adaptive_window; needs `window`
-//           window     scalar     optional (hybrid): FOAW window n, samples
-//           rate       vector<2>  optional (hybrid): FOAW rate θ̇_aw (needed by drift_measurement:
-//           seed) Without gamma_aew the node runs its own FOAW (internal_window: true) or none.
-// Outputs:  euler (euler, rad), quaternion (w, x, y, z, sensor→world), drift (vector<2>, Euler-rate
-//           drift x̂_d, rad/s), gyro_bias (vector3, body correction, rad/s), P_theta
-//           (covariance<2>), P_drift (covariance<2>), innovation (vector<2>, F3), S (covariance<2>,
-//           F3), nis (scalar), drift_innovation (vector<2>), drift_nis (scalar), gamma_theta,
-//           gamma_d, gamma_f, gamma_aew (flags), window (scalar).
-// Parameters: see README.md (units, defaults, ALGORITHM sections) or `fusegraph plugins
-// hybrid_filter`.
+// Inputs:
+//   gyro        vector3    rad/s (non-finite → step skipped, counted)
+//   accel       vector3    m/s², specific force (non-finite → no update this step, counted)
+//   qri         flag       from gravity_monitor (hybrid mode only)
+//   gamma_f     flag       optional: from gravity_monitor; unconnected → 0 on QRI 0→1
+//   gamma_aew   flag       optional: from adaptive_window; needs `window`
+//   window      scalar     optional: FOAW window n, samples
+//   rate        vector<2>  optional: FOAW rate θ̇_aw, rad/s (drift_measurement: seed)
+//   Without gamma_aew the node runs its own FOAW (internal_window: true) or none.
+// Outputs:
+//   euler (rad, ZYX), quaternion (w, x, y, z; sensor→world), drift (vector<2>: x̂_d, rad/s),
+//   gyro_bias (vector3, rad/s), P_theta, P_drift, S (covariance<2>), innovation (vector<2>),
+//   nis, drift_innovation, drift_nis, and the switch values of the step: gamma_theta, gamma_d,
+//   gamma_f_used, gamma_aew_used (flags), window_used (scalar).
+// Parameters: README.md (units, defaults, ALGORITHM sections), `fusegraph plugins hybrid_filter`.
 #pragma once
 
 #include <cstdint>

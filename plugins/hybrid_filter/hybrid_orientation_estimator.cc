@@ -135,16 +135,17 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   }
   out_.initializing = false;
 
-  // Linearisation point θ̄ = the last a-posteriori estimate (ALGORITHM §1.1).
-  const Eigen::Vector3d theta_bar = angle_.euler();
-  const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(theta_bar);
-  const Eigen::Matrix<double, 2, 3> j =
-      rot::tilt_jacobian<double>(theta_bar, config_.angle.gravity);
-  const Eigen::Vector2d tilt =
-      accel_ok ? rot::tilt_from_specific_force<double>(in.accel) : Eigen::Vector2d::Zero();
+  // Linearisation point θ̄ = the last a-posteriori estimate (ALGORITHM §1.1); E, J from its
+  // sin/cos (computed once by F3 at the end of the previous step).
+  const rot::RollPitchTrig<double>& trig = angle_.trig();
+  const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(trig);
+  const Eigen::Matrix<double, 2, 3> j = rot::tilt_jacobian<double>(trig, config_.angle.gravity);
 
   const bool standard = config_.mode == HybridMode::kStandard;
   const bool qri = in.qri && accel_ok;
+  const Eigen::Vector2d tilt = (qri || (standard && accel_ok))
+                                   ? rot::tilt_from_specific_force<double>(in.accel)
+                                   : Eigen::Vector2d::Zero();
   bool gamma_aew = false;
   int n = 0;
   if (!standard) {
@@ -199,7 +200,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   Eigen::Vector3d omega_corr = Eigen::Vector3d::Zero();
   Eigen::Matrix2d p_d = Eigen::Matrix2d::Zero();
   if (!standard) {
-    omega_corr = drift_.body_correction(rot::euler_rate_matrix_inverse<double>(theta_bar));
+    omega_corr = drift_.body_correction(rot::euler_rate_matrix_inverse<double>(trig));
     p_d = drift_.euler_rate_covariance(e12);
   }
   angle_.predict(in.gyro - omega_corr, e, p_d);

@@ -1,6 +1,7 @@
 // Node `imu_model` (see imu_model_node.hpp), ALGORITHM §2.
 #include "imu_model_node.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <string>
 #include <tuple>

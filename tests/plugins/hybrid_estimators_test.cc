@@ -273,5 +273,44 @@ TEST(AngleFilter, PitchThroughNinetyDegrees) {
   EXPECT_LE(std::abs(euler.euler()(1)), rotation::kMaxPitch + 1e-12) << "seed mode holds at 89°";
 }
 
+TEST(AngleFilter, TrigFromRotationMatrixMatchesEulerTrig) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-3.1, 3.1), up(-1.55, 1.55);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d e(u(rng), i % 10 == 0 ? (i % 20 == 0 ? 1.5706 : -1.5703) : up(rng),
+                            u(rng));
+    const auto r = rotation::euler_to_matrix<double>(e);
+    const auto a = rotation::roll_pitch_trig(r);
+    const auto b = rotation::roll_pitch_trig<double>(rotation::matrix_to_euler<double>(r));
+    ASSERT_NEAR(a.s1, b.s1, 1e-9);
+    ASSERT_NEAR(a.c1, b.c1, 1e-9);
+    ASSERT_NEAR(a.s2, b.s2, 1e-12);
+    ASSERT_NEAR(a.c2, b.c2, 1e-12);
+  }
+}
+
+TEST(AngleFilter, ExactModeUpdateKeepsQuaternionAndEulerConsistent) {
+  // The F3 correction is applied by rotating q (no rebuild from angles); the ZYX angles of the
+  // new q must equal θ⁻ + K·(θ_a − θ⁻) exactly.
+  AngleFilter f(angle_config(Propagation::kExact));
+  f.initialize(Eigen::Vector3d(0.4, -0.3, 2.0));
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n(0.0, 0.05);
+  for (int k = 0; k < 500; ++k) {
+    f.predict(Eigen::Vector3d(n(rng), n(rng), n(rng)) * 20.0,
+              rotation::euler_rate_matrix<double>(f.trig()), Eigen::Matrix2d::Zero());
+    const Eigen::Vector2d before = f.euler().head<2>();
+    const Eigen::Vector2d tilt(0.4 + n(rng), -0.3 + n(rng));
+    ASSERT_TRUE(f.update(tilt, rotation::tilt_jacobian<double>(f.trig(), 9.81)));
+    const Eigen::Vector2d expected = before + f.gain() * f.innovation();
+    ASSERT_NEAR(f.euler()(0), expected(0), 1e-12);
+    ASSERT_NEAR(f.euler()(1), expected(1), 1e-12);
+    const Eigen::Vector3d from_q = rotation::quaternion_to_euler<double>(f.quaternion());
+    ASSERT_NEAR(from_q(0), f.euler()(0), 1e-9) << "k=" << k;
+    ASSERT_NEAR(from_q(1), f.euler()(1), 1e-9);
+    ASSERT_NEAR(from_q(2), f.euler()(2), 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace fusegraph::hybrid
