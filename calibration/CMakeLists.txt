@@ -9,6 +9,8 @@ add_library(calibration STATIC
   calibrate.cc
   allan.cc
   imu_log.cc
+  calibration_job.cc
+  calibration_batch.cc
 )
 add_library(fusegraph::calibration ALIAS calibration)
 target_include_directories(calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -18,7 +20,7 @@ target_compile_options(calibration PRIVATE ${FUSEGRAPH_WARNINGS})
 
 # The `fusegraph calibrate` subcommand; framework/cli links `calibrate_cli` into the executable
 # when the target exists (alias calibration_cli).
-add_library(calibrate_cli STATIC cli_calibrate.cc calibration_job.cc)
+add_library(calibrate_cli STATIC cli_calibrate.cc)
 add_library(calibration_cli ALIAS calibrate_cli)
 target_link_libraries(calibrate_cli PUBLIC calibration CLI11::CLI11 PRIVATE Threads::Threads)
 target_include_directories(calibrate_cli PUBLIC ${PROJECT_SOURCE_DIR}/framework/cli)

@@ -62,11 +62,15 @@ CalibrationJob load_calibration_job(const std::string& path) {
       throw ConfigError(where, "logs",
                         "'" + pattern + "' matches no file (looked for " + full + ")");
     }
-    for (std::size_t i = 0; i < g.gl_pathc; ++i) job.logs.emplace_back(g.gl_pathv[i]);
+    for (std::size_t i = 0; i < g.gl_pathc; ++i) {
+      job.logs.push_back(std::filesystem::path(g.gl_pathv[i]).lexically_normal().string());
+    }
     ::globfree(&g);
   }
   if (job.logs.empty()) throw ConfigError(p.where(), "logs", "missing required key: no log given");
-  job.output = p.path("output", "folder for the calibration files");
+  job.output = std::filesystem::path(p.path("output", "folder for the calibration files"))
+                   .lexically_normal()
+                   .string();
   job.jobs = static_cast<int>(p.integer("jobs", 2, "parallel workers", Check::range(1, 64)));
 
   const std::string layout = p.text("layout", "triad",

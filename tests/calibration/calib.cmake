@@ -3,3 +3,5 @@ fusegraph_add_test(calib_synthetic_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/calib_
   LIBRARIES calibration)
 fusegraph_add_test(calib_imucal_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/calib_imucal_test.cc
   LIBRARIES calibration)
+fusegraph_add_test(calib_job_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/calib_job_test.cc
+  LIBRARIES calibration)

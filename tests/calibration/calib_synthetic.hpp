@@ -29,6 +29,7 @@ struct Truth {
   int poses_per_temperature = 12;
   double hold_s = 3.0, move_s = 1.5, init_s = 30.0;
   double saturation = 1e300;  // raw values are clipped here (|V| ≤ saturation)
+  Eigen::Matrix3d accel_misalignment = Eigen::Matrix3d::Identity();  // x_body = T · x_axes
   unsigned seed = 7;
 };
 
@@ -81,7 +82,8 @@ inline fusegraph::calib::ImuLog generate(const Truth& t) {
   for (std::size_t j = 0; j < t.gyro.size(); ++j) log.gyro_names.push_back("w" + std::to_string(j));
   const double dt = 1.0 / t.rate;
   auto emit = [&](const Eigen::Quaterniond& q, const Eigen::Vector3d& w, double temp) {
-    const Eigen::Vector3d f = q.conjugate() * Eigen::Vector3d(0, 0, t.gravity);
+    const Eigen::Vector3d f =
+        t.accel_misalignment.inverse() * (q.conjugate() * Eigen::Vector3d(0, 0, t.gravity));
     const double dT = temp - 25.0;
     for (std::size_t j = 0; j < t.accel.size(); ++j) {
       const Channel& c = t.accel[j];

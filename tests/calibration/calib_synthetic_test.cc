@@ -124,20 +124,37 @@ TEST(CalibBadInput, SaturatedIntervalsAreDroppedAndReported) {
   auto o = synthetic::options_for(truth);
   o.accel_saturation = {-2000.0, 2000.0};
   o.gyro_saturation = {-2000.0, 2000.0};
-  try {
-    const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
-    // If it succeeds, the saturated poses must not have been used.
-    std::printf("saturation: %zu intervals dropped, %zu kept\n", r.saturated_intervals,
-                r.intervals);
-    EXPECT_GT(r.saturated_intervals, 0u);
-    for (double e : r.norm_errors) EXPECT_LT(std::fabs(e), 0.01);
-  } catch (const CalibrationError& e) {
-    std::printf("saturation: %s\n", e.what());
-    EXPECT_NE(std::string(e.what()).find("saturated"), std::string::npos) << e.what();
+  const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+  std::printf("saturation: %zu intervals dropped, %zu kept\n", r.saturated_intervals, r.intervals);
+  EXPECT_GT(r.saturated_intervals, 0u);  // the saturated poses were not used ...
+  for (double e : r.norm_errors) EXPECT_LT(std::fabs(e), 0.01);
+  for (std::size_t j = 0; j < 3; ++j) {  // ... and the 7 left still give the truth (less precisely)
+    EXPECT_LT(std::fabs(r.calibration.accelerometer.channels[j].gain / truth.accel[j].gain - 1),
+              1e-3);
   }
   // Without the limits the clipped values are used: the fit is visibly wrong.
   o.accel_saturation = {};
   o.gyro_saturation = {};
   const auto bad = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
   EXPECT_GT(bad.calibration.accelerometer.residual_rms, 0.01);
+}
+
+TEST(CalibSynthetic, AccelerometerMisalignmentIsRecovered) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  truth.accel_misalignment << 1, 0.012, -0.008, 0, 1, 0.005, 0, 0, 1;  // imu_tk's triangular T
+  auto o = synthetic::options_for(truth);
+  o.accel_misalignment = true;
+  const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+  const Eigen::Matrix3d& t = r.calibration.accelerometer.misalignment;
+  std::printf("misalignment error %.2e\n", (t - truth.accel_misalignment).cwiseAbs().maxCoeff());
+  EXPECT_LT((t - truth.accel_misalignment).cwiseAbs().maxCoeff(), 1e-4);
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(std::fabs(r.calibration.accelerometer.channels[j].gain / truth.accel[j].gain - 1),
+              1e-4);
+  }
+  // Without the misalignment term the same data leave a visible residual.
+  o.accel_misalignment = false;
+  const auto plain = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+  EXPECT_GT(plain.calibration.accelerometer.residual_rms,
+            5 * r.calibration.accelerometer.residual_rms);
 }

@@ -1,0 +1,135 @@
+// Batch runs of a calibration job: logs in parallel, one summary table (DESIGN "Calibration").
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "fusegraph/calibration/job.hpp"
+
+namespace fusegraph::calib {
+namespace {
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// A calibration that converts with the nominal gains (noise mode without a calibration file).
+ImuCalibration nominal_calibration(const CalibrationJob& job) {
+  ImuCalibration cal;
+  auto fill = [](ImuSensorCalibration& s, const std::vector<int>& axes,
+                 const std::vector<double>& nominal, const char* unit) {
+    s.unit = unit;
+    for (std::size_t j = 0; j < axes.size(); ++j) {
+      ImuChannelCalibration c;
+      c.name = "c" + std::to_string(j);
+      c.axis = axes[j];
+      c.gain = nominal.empty() ? 1.0 : std::abs(nominal[j]);
+      s.channels.push_back(c);
+    }
+  };
+  fill(cal.accelerometer, job.options.accel_axes, job.options.accel_nominal, "m/s^2");
+  fill(cal.gyroscope, job.options.gyro_axes, job.options.gyro_nominal, "rad/s");
+  return cal;
+}
+
+LogOutcome run_one(const CalibrationJob& job, const std::string& log_path) {
+  LogOutcome out;
+  out.log = log_path;
+  out.imu = imu_name(job, log_path);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const ImuLog log = load_imu_log(log_path, job.columns);
+    std::filesystem::create_directories(job.output);
+    if (job.mode == CalibrationJob::Mode::kNoise) {
+      ImuCalibration cal = job.calibration.empty() ? nominal_calibration(job)
+                                                   : load_imu_calibration(job.calibration);
+      cal.imu = out.imu;
+      ImuNoise noise = identify_noise(log, cal);
+      noise.created = now_utc();
+      out.output = (std::filesystem::path(job.output) / (out.imu + ".noise.yaml")).string();
+      save_imu_noise(noise, out.output);
+      out.noise = std::move(noise);
+    } else {
+      CalibrationReport report = calibrate_imu(log, job.options);
+      report.calibration.imu = out.imu;
+      report.calibration.created = now_utc();
+      out.output = (std::filesystem::path(job.output) / (out.imu + ".yaml")).string();
+      save_imu_calibration(report.calibration, out.output);
+      out.report = std::move(report);
+    }
+  } catch (const std::exception& e) {
+    out.error = e.what();
+    out.output.clear();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace
+
+std::vector<LogOutcome> run_calibration_job(const CalibrationJob& job, int workers, bool progress) {
+  std::vector<LogOutcome> outcomes(job.logs.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  auto work = [&] {
+    for (std::size_t i = next++; i < job.logs.size(); i = next++) {
+      outcomes[i] = run_one(job, job.logs[i]);
+      const std::size_t d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(print);
+        std::fprintf(stderr, "\rcalibrate: %zu/%zu logs", d, job.logs.size());
+        std::fflush(stderr);
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(workers, static_cast<int>(job.logs.size())));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (progress) std::fprintf(stderr, "\n");
+  return outcomes;
+}
+
+std::string summary_table(const std::vector<LogOutcome>& outcomes) {
+  std::ostringstream o;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-24s %-6s %5s %4s %11s %11s %7s %7s  %s\n", "imu", "status",
+                "poses", "m", "acc_rms", "gyr_dir_rms", "thermal", "time_s", "output / error");
+  o << line;
+  std::size_t failed = 0;
+  for (const auto& r : outcomes) {
+    if (!r.ok()) {
+      ++failed;
+      std::snprintf(line, sizeof line, "%-24s %-6s %5s %4s %11s %11s %7s %7.2f  %s\n",
+                    r.imu.c_str(), "FAILED", "-", "-", "-", "-", "-", r.seconds, r.error.c_str());
+    } else if (r.report) {
+      const auto& rep = *r.report;
+      const bool thermal = !rep.calibration.accelerometer.channels.empty() &&
+                           rep.calibration.accelerometer.channels[0].thermal_identified;
+      std::snprintf(line, sizeof line, "%-24s %-6s %5zu %4g %11.2e %11.2e %7s %7.2f  %s\n",
+                    r.imu.c_str(), "ok", rep.intervals, rep.multiplier,
+                    rep.calibration.accelerometer.residual_rms, rep.gyro_fit.residual_rms,
+                    thermal ? "yes" : "fixed0", r.seconds, r.output.c_str());
+    } else {
+      std::snprintf(line, sizeof line, "%-24s %-6s %5s %4s %11s %11s %7s %7.2f  %s\n",
+                    r.imu.c_str(), "ok", "-", "-", "-", "-", "-", r.seconds, r.output.c_str());
+    }
+    o << line;
+  }
+  o << outcomes.size() - failed << " of " << outcomes.size() << " logs done, " << failed
+    << " failed\n";
+  return o.str();
+}
+
+}  // namespace fusegraph::calib
+

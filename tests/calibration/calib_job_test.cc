@@ -1,0 +1,187 @@
+// Calibration jobs and batches (fusegraph calibrate), and the Allan noise identification.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "calib_synthetic.hpp"
+#include "fusegraph/calibration/job.hpp"
+#include "fusegraph/csv.hpp"
+
+namespace fs = std::filesystem;
+using namespace fusegraph::calib;
+
+namespace {
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("calib_job_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+// Writes a synthetic log as CSV through the framework's writer (columns t, a0.., w0.., temp).
+void write_log(const ImuLog& log, const fs::path& file) {
+  std::vector<std::string> header = {"t"};
+  for (const auto& n : log.accel_names) header.push_back(n);
+  for (const auto& n : log.gyro_names) header.push_back(n);
+  header.push_back("temp");
+  fusegraph::CsvWriter out(file.string(), header);
+  std::vector<double> row(header.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    std::size_t c = 0;
+    row[c++] = log.time[i];
+    for (const auto& ch : log.accel) row[c++] = ch[i];
+    for (const auto& ch : log.gyro) row[c++] = ch[i];
+    row[c++] = log.temperature[i];
+    out.write_row(row);
+  }
+  out.commit();
+}
+
+const char* kJob = R"(imu: unit
+logs: ["logs/*.csv"]
+output: out
+layout: triad
+columns:
+  accelerometer: [a0, a1, a2]
+  gyroscope: [w0, w1, w2]
+  temperature: temp
+  time: t
+nominal:
+  accelerometer: [202, 202, 208]
+  gyroscope: [16.4, 16.4, 16.4]
+  gyroscope_unit: deg/s
+)";
+
+}  // namespace
+
+TEST(CalibJob, BatchGoesOnPastAFailingLogAndWritesLoadableFiles) {
+  TempDir dir;
+  fs::create_directories(dir.path / "logs");
+  const synthetic::Truth truth = synthetic::triad_truth();
+  const ImuLog log = synthetic::generate(truth);
+  write_log(log, dir.path / "logs/good_a.csv");
+  synthetic::Truth other = truth;
+  other.seed = 11;
+  write_log(synthetic::generate(other), dir.path / "logs/good_b.csv");
+  {  // a log with a non-numeric cell on line 3
+    std::ofstream bad(dir.path / "logs/bad.csv");
+    bad << "t,a0,a1,a2,w0,w1,w2,temp\n0,1,2,3,4,5,6,25\n0.005,1,two,3,4,5,6,25\n";
+  }
+  std::ofstream(dir.path / "job.yaml") << kJob;
+  const CalibrationJob job = load_calibration_job((dir.path / "job.yaml").string());
+  ASSERT_EQ(job.logs.size(), 3u);
+  EXPECT_NEAR(job.options.gyro_nominal[0], 16.4 * 180.0 / M_PI, 1e-9);
+  const auto outcomes = run_calibration_job(job, 2, false);
+  ASSERT_EQ(outcomes.size(), 3u);
+  int ok = 0;
+  for (const auto& r : outcomes) {
+    if (r.log.ends_with("bad.csv")) {
+      EXPECT_FALSE(r.ok());
+      EXPECT_NE(r.error.find("bad.csv:3: column 'a1'"), std::string::npos) << r.error;
+      continue;
+    }
+    ASSERT_TRUE(r.ok()) << r.log << ": " << r.error;
+    ++ok;
+    EXPECT_EQ(r.imu, "unit_" + fs::path(r.log).stem().string());
+    const fusegraph::ImuCalibration cal = fusegraph::load_imu_calibration(r.output);
+    EXPECT_EQ(cal.sources, std::vector<std::string>{r.log});
+    for (std::size_t j = 0; j < 3; ++j) {
+      EXPECT_LT(std::fabs(cal.accelerometer.channels[j].gain / truth.accel[j].gain - 1), 1e-4);
+      EXPECT_TRUE(cal.accelerometer.channels[j].thermal_identified);
+    }
+    EXPECT_NEAR(*cal.temperature_min, 10.0, 1e-9);
+  }
+  EXPECT_EQ(ok, 2);
+  const std::string table = summary_table(outcomes);
+  EXPECT_NE(table.find("2 of 3 logs done, 1 failed"), std::string::npos) << table;
+  EXPECT_NE(table.find("FAILED"), std::string::npos);
+}
+
+TEST(CalibJob, ErrorsNameTheJobFileLineAndKey) {
+  TempDir dir;
+  auto expect = [&](const std::string& text, int line, const std::string& what) {
+    std::ofstream(dir.path / "job.yaml") << text;
+    try {
+      load_calibration_job((dir.path / "job.yaml").string());
+      FAIL() << "accepted:\n" << text;
+    } catch (const fusegraph::ConfigError& e) {
+      EXPECT_EQ(e.where().line, line) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::string job = kJob;
+  expect(job, 2, "matches no file");  // logs/*.csv does not exist here
+  fs::create_directories(dir.path / "logs");
+  std::ofstream(dir.path / "logs/x.csv") << "t\n0\n";
+  expect(job + "colour: red\n", 14, "colour");
+  std::string wrong = job;
+  wrong.replace(wrong.find("[a0, a1, a2]"), 12, "[a0, a1]");
+  expect(wrong, 6, "needs 3 columns");
+  wrong = job;
+  wrong.replace(wrong.find("layout: triad"), 13, "layout: quad");
+  expect(wrong, 4, "layout");
+}
+
+TEST(CalibNoise, AllanFitRecoversWhiteNoiseAndRandomWalk) {
+  // x = white noise (σ_w per sample) + random walk (σ_k per √s): N = σ_w/√fs, K = σ_k.
+  const double fs = 100.0, sigma_w = 0.02, k_true = 4e-4;
+  const std::size_t n = 360000;  // one hour
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> x(n);
+  double walk = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    walk += k_true * std::sqrt(1.0 / fs) * g(rng);
+    x[i] = sigma_w * g(rng) + walk;
+  }
+  const auto curve = overlapping_allan_deviation(x, fs);
+  ASSERT_GT(curve.size(), 30u);
+  // Closed form at τ0: σ(τ0) = σ_w·√... for white noise σ²(τ) = N²/τ: at τ0, N²·fs = σ_w².
+  EXPECT_NEAR(curve[0].adev, sigma_w, 0.02 * sigma_w);
+  const AllanFit fit = fit_allan(curve);
+  const double n_true = sigma_w / std::sqrt(fs);
+  std::printf("Allan: N %.4e (true %.4e), K %.4e (true %.4e), B %.3e\n", fit.white, n_true,
+              fit.random_walk, k_true, fit.bias_instability);
+  EXPECT_NEAR(fit.white, n_true, 0.03 * n_true);
+  EXPECT_NEAR(fit.random_walk, k_true, 0.3 * k_true);  // few clusters at long τ
+  EXPECT_LT(fit.bias_instability, 0.3 * n_true);       // none was simulated
+}
+
+TEST(CalibNoise, NoiseYamlFromAStaticLog) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  ImuLog log;
+  log.sample_rate = 200.0;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::size_t n = 120000;  // 10 min at rest
+  log.accel.assign(3, std::vector<double>(n));
+  log.gyro.assign(3, std::vector<double>(n));
+  log.time.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    log.time[i] = static_cast<double>(i) / 200.0;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double f = j == 2 ? 9.80665 : 0.0;
+      log.accel[j][i] = truth.accel[j].gain * (f + 0.01 * g(rng)) + truth.accel[j].offset;
+      log.gyro[j][i] = truth.gyro[j].gain * (0.003 * g(rng)) + truth.gyro[j].offset;
+    }
+  }
+  fusegraph::ImuCalibration cal;
+  cal.imu = "static";
+  for (std::size_t j = 0; j < 3; ++j) {
+    cal.accelerometer.channels.push_back({"a", static_cast<int>(j), truth.accel[j].gain, 0,
+                                          truth.accel[j].offset, 0, 0, 0, false, 0});
+    cal.gyroscope.channels.push_back(
+        {"w", static_cast<int>(j), truth.gyro[j].gain, 0, truth.gyro[j].offset, 0, 0, 0, false, 0});
+  }
+  const fusegraph::ImuNoise noise = identify_noise(log, cal);
+  ASSERT_TRUE(noise.accelerometer && noise.gyroscope);
+  EXPECT_NEAR(noise.accelerometer->sigma_per_sample, 0.01, 0.0005);
+  EXPECT_NEAR(noise.gyroscope->sigma_per_sample, 0.003, 0.00015);
+  EXPECT_NEAR(noise.gyroscope->white_noise_density, 0.003 / std::sqrt(200.0), 1e-5);
+  EXPECT_NEAR(noise.gyroscope->drift_q,
+              noise.gyroscope->rate_random_walk * noise.gyroscope->rate_random_walk, 1e-20);
+  EXPECT_EQ(noise.sample_rate, 200.0);
+}
