@@ -1,4 +1,5 @@
-// CsvReader / CsvWriter: edge cases of the format, error messages, streaming, atomic output.
+// CsvReader: edge cases of the format, error messages, streaming through a fixed buffer, and
+// the number parser against std::from_chars.
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -10,10 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "csv_test_fixture.hpp"
 #include "fusegraph/csv.hpp"
 
 namespace fs = std::filesystem;
@@ -22,62 +23,11 @@ using fusegraph::CsvReader;
 using fusegraph::CsvReadOptions;
 using fusegraph::CsvWriteOptions;
 using fusegraph::CsvWriter;
+using fusegraph::csv_test::CsvTest;
+using fusegraph::csv_test::read_all;
+using fusegraph::csv_test::resident_kib;
 
 namespace {
-
-class CsvTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("fusegraph_csv_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string file(const std::string& name, const std::string& content) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  /// The message of the CsvError thrown by f, or "" if none.
-  template <typename F>
-  static std::string error_of(F&& f) {
-    try {
-      f();
-    } catch (const CsvError& e) {
-      return e.what();
-    }
-    return "";
-  }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename());
-    return names;
-  }
-
-  fs::path dir_;
-};
-
-std::vector<std::vector<double>> read_all(CsvReader& r) {
-  std::vector<std::vector<double>> rows;
-  while (r.next()) rows.emplace_back(r.values().begin(), r.values().end());
-  return rows;
-}
-
-long resident_kib() {
-  std::ifstream statm("/proc/self/statm");
-  long size = 0, resident = 0;
-  statm >> size >> resident;
-  return resident * (::sysconf(_SC_PAGESIZE) / 1024);
-}
 
 TEST_F(CsvTest, ReadsSelectedColumnsInSelectionOrder) {
   const auto p = file("a.csv", "t,ax,ay,az\n0,1.5,-2,3e2\n0.01,+4,5.25,-6e-3\n");
@@ -324,50 +274,6 @@ TEST_F(CsvTest, LineLongerThanTheBufferIsAnError) {
   EXPECT_EQ(error_of([&] { r.next(); }), p + ":3: line longer than the read buffer (64 bytes)");
 }
 
-TEST_F(CsvTest, DoublesRoundTripExactly) {
-  std::mt19937_64 rng(42);
-  std::vector<double> special = {0.0,
-                                 -0.0,
-                                 1.0,
-                                 0.1,
-                                 1.0 / 3.0,
-                                 5e-324,
-                                 2.2250738585072014e-308,
-                                 1.7976931348623157e308,
-                                 -123456.789e-12,
-                                 HUGE_VAL,
-                                 -HUGE_VAL};
-  const std::string p = (dir_ / "r.csv").string();
-  std::vector<std::vector<double>> written;
-  {
-    CsvWriter w(p, {"a", "b", "c"});
-    for (int row = 0; row < 20000; ++row) {
-      std::vector<double> v(3);
-      for (double& x : v) {
-        do {
-          x = std::bit_cast<double>(rng());
-        } while (std::isnan(x));
-      }
-      if (row < static_cast<int>(special.size())) v[0] = special[row];
-      w.write_row(v);
-      written.push_back(v);
-    }
-    EXPECT_EQ(w.rows(), 20000);
-    w.commit();
-  }
-  CsvReader r(p);
-  const auto back = read_all(r);
-  ASSERT_EQ(back.size(), written.size());
-  for (std::size_t i = 0; i < back.size(); ++i) {
-    for (int j = 0; j < 3; ++j) {
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(back[i][j]),
-                std::bit_cast<std::uint64_t>(written[i][j]))
-          << "row " << i << " col " << j << ": " << written[i][j];
-    }
-  }
-}
-
-// The reader's exact fast path for short decimals must agree bit for bit with std::from_chars.
 TEST_F(CsvTest, ParsedNumbersEqualFromChars) {
   std::mt19937_64 rng(7);
   const auto digits = [&](int n) {
@@ -415,84 +321,6 @@ TEST_F(CsvTest, ParsedNumbersEqualFromChars) {
     ASSERT_EQ(std::bit_cast<std::uint64_t>(r.value(0)), std::bit_cast<std::uint64_t>(expected))
         << c << " read as " << r.value(0) << ", from_chars gives " << expected;
   }
-}
-
-TEST_F(CsvTest, WriterFormatsMissingAsEmptyAndHonoursPrecision) {
-  const std::string p = (dir_ / "w.csv").string();
-  CsvWriteOptions opt;
-  opt.precision = 3;
-  CsvWriter w(p, {"t", "a,b", "c"}, opt);
-  w.write_row(std::vector<double>{0.0, 3.14159, std::nan("")});
-  w.write_row(std::vector<double>{1e-7, -2.0, 123456.0});
-  EXPECT_THROW(w.write_row(std::vector<double>{1.0}), std::invalid_argument);
-  w.commit();
-  EXPECT_EQ(slurp(p), "t,\"a,b\",c\n0,3.14,\n1e-07,-2,1.23e+05\n");
-  EXPECT_THROW(w.write_row(std::vector<double>{1, 2, 3}), CsvError);
-  EXPECT_THROW(w.commit(), CsvError);
-}
-
-TEST_F(CsvTest, UncommittedWriterLeavesNoFileAndKeepsAnExistingOne) {
-  const std::string p = (dir_ / "out.csv").string();
-  {
-    CsvWriter w(p, {"t"});
-    w.write_row(std::vector<double>{1.0});
-    EXPECT_EQ(w.temporary_path(), p + ".tmp." + std::to_string(::getpid()));
-    EXPECT_TRUE(fs::exists(w.temporary_path()));
-    EXPECT_FALSE(fs::exists(p));
-  }
-  EXPECT_TRUE(entries().empty());
-
-  std::ofstream(p) << "old contents\n";
-  {
-    CsvWriter w(p, {"t"});
-    for (int i = 0; i < 200000; ++i) w.write_row(std::vector<double>{double(i)});  // > 1 buffer
-    EXPECT_EQ(slurp(p), "old contents\n");
-  }
-  EXPECT_EQ(slurp(p), "old contents\n");
-  EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"});
-
-  {
-    CsvWriter w(p, {"t"});
-    w.write_row(std::vector<double>{2.5});
-    EXPECT_EQ(slurp(p), "old contents\n");
-    w.commit();
-    EXPECT_TRUE(w.committed());
-    EXPECT_TRUE(w.temporary_path().empty());
-  }
-  EXPECT_EQ(slurp(p), "t\n2.5\n");
-  EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"});
-}
-
-TEST_F(CsvTest, TwoWritersOnOnePathDoNotShareATemporary) {
-  const std::string p = (dir_ / "o.csv").string();
-  CsvWriter a(p, {"a"});
-  CsvWriter b(p, {"b"});
-  EXPECT_NE(a.temporary_path(), b.temporary_path());
-  a.write_row(std::vector<double>{1});
-  a.commit();
-  EXPECT_EQ(slurp(p), "a\n1\n");
-}
-
-TEST_F(CsvTest, WriterCreatesParentFoldersAndWritesGzip) {
-  const std::string p = (dir_ / "deep" / "er" / "out.csv.gz").string();
-  {
-    CsvWriter w(p, {"t", "x"});
-    for (int i = 0; i < 1000; ++i) w.write_row(std::vector<double>{i * 0.1, -i * 0.25});
-    w.commit();
-  }
-  CsvReader r(p);
-  EXPECT_TRUE(r.compressed());
-  const auto rows = read_all(r);
-  ASSERT_EQ(rows.size(), 1000u);
-  EXPECT_EQ(rows[999], (std::vector<double>{999 * 0.1, -999 * 0.25}));
-}
-
-TEST_F(CsvTest, WriterRefusesAFolderAndAnEmptyHeader) {
-  EXPECT_EQ(error_of([&] { CsvWriter w(dir_.string(), {"t"}); }),
-            dir_.string() + ": cannot write: is a folder");
-  const std::string p = (dir_ / "x.csv").string();
-  EXPECT_EQ(error_of([&] { CsvWriter w(p, {}); }), p + ": a CSV file needs at least one column");
-  EXPECT_TRUE(entries().empty());
 }
 
 }  // namespace

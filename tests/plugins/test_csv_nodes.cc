@@ -11,81 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
-#include "fusegraph/graph.hpp"
+#include "csv_nodes_fixture.hpp"
 
-namespace fs = std::filesystem;
-
-namespace fusegraph {
+namespace fusegraph::csv_nodes_test {
 namespace {
-
-Registry& static_registry() {
-  static Registry reg = [] {
-    Registry r;
-    r.add_static(detail::local_manifest());
-    return r;
-  }();
-  return reg;
-}
-
-Graph build(const std::string& yaml) {
-  GraphOptions o;
-  o.registry = &static_registry();
-  o.scan_plugins = false;
-  return Graph::from_yaml(yaml, "test.yaml", ".", o);
-}
-
-std::int64_t report_count(const RunSummary& s, const std::string& node, const std::string& line) {
-  for (const auto& r : s.reports) {
-    if (r.node != node) continue;
-    for (const auto& l : r.report.lines()) {
-      if (l.name == line) return l.count;
-    }
-  }
-  return -1;
-}
-
-class CsvNodes : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("fusegraph_csv_nodes_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    out_ = (dir_ / "out" / "result.csv").string();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string file(const std::string& name, const std::string& content) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  /// Header and rows of the output file.
-  std::vector<std::vector<double>> output(std::vector<std::string>* header = nullptr) const {
-    CsvReadOptions opt;
-    opt.allow_empty = true;
-    CsvReader r(out_, opt);
-    if (header) *header = r.header();
-    std::vector<std::vector<double>> rows;
-    while (r.next()) rows.emplace_back(r.values().begin(), r.values().end());
-    return rows;
-  }
-
-  fs::path dir_;
-  std::string out_;
-};
 
 TEST_F(CsvNodes, CopiesScaledColumnsAndLeavesInvalidOutputsEmpty) {
   const auto in = file("in.csv",
@@ -307,121 +239,6 @@ connections:
   EXPECT_EQ(report_count(s, "src", "malformed rows skipped"), 2);
 }
 
-TEST_F(CsvNodes, GzipInputWithProgressAndGzipOutput) {
-  const std::string in = (dir_ / "in.csv.gz").string();
-  {
-    CsvWriter w(in, {"t", "v"});
-    for (int k = 0; k < 50000; ++k) w.write_row(std::vector<double>{k * 0.01, k * 0.5});
-    w.commit();
-  }
-  const std::string out = (dir_ / "out.csv.gz").string();
-  Graph g = build(R"(nodes:
-  src: {type: csv_source, params: {path: )" +
-                  in + R"(, outputs: {v: {type: scalar, columns: [v]}}}}
-  out: {type: csv_sink, params: {path: )" +
-                  out + R"(, inputs: [v]}}
-connections:
-  - src.v -> out.v
-)");
-  std::vector<double> seen;
-  const RunSummary s = g.run([&](double p) { seen.push_back(p); });
-  EXPECT_EQ(s.samples, 50000);
-  ASSERT_GE(seen.size(), 2u);
-  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
-  EXPECT_EQ(seen.back(), 1.0);
-  EXPECT_EQ(g.node("src")->progress(), 1.0);
-  CsvReader r(out);
-  EXPECT_TRUE(r.compressed());
-  std::int64_t k = 0;
-  while (r.next()) {
-    ASSERT_EQ(r.value(0), k * 0.01);
-    ASSERT_EQ(r.value(1), k * 0.5);
-    ++k;
-  }
-  EXPECT_EQ(k, 50000);
-}
-
-// A real BROAD trial (gzip, 15 columns, ground truth with gaps) through csv_source, checked
-// against a naive second reader: gzgets + strtod over every line.
-TEST_F(CsvNodes, BroadTrialMatchesANaiveReader) {
-  const std::string path =
-      std::string(FUSEGRAPH_SHARED_DATA_DIR) + "/broad/02_undisturbed_slow_rotation_B.csv.gz";
-  if (!fs::exists(path)) GTEST_SKIP() << "real data not found: " << path;
-
-  std::int64_t rows = 0, q_missing = 0, moving = 0;
-  double sum_ax = 0.0, sum_qw = 0.0;
-  {
-    gzFile gz = gzopen(path.c_str(), "rb");
-    ASSERT_NE(gz, nullptr);
-    char line[4096];
-    ASSERT_NE(gzgets(gz, line, sizeof line), nullptr);  // header
-    while (gzgets(gz, line, sizeof line) != nullptr) {
-      std::vector<std::string> cells(1);
-      for (const char* c = line; *c != '\0' && *c != '\n'; ++c) {
-        if (*c == ',') {
-          cells.emplace_back();
-        } else {
-          cells.back() += *c;
-        }
-      }
-      ASSERT_EQ(cells.size(), 15u);
-      ++rows;
-      sum_ax += std::strtod(cells[4].c_str(), nullptr);
-      if (cells[10].empty()) {
-        ++q_missing;
-      } else {
-        sum_qw += std::strtod(cells[10].c_str(), nullptr);
-      }
-      moving += std::strtod(cells[14].c_str(), nullptr) == 1.0;
-    }
-    gzclose(gz);
-  }
-  ASSERT_EQ(rows, 53240);  // trials.json
-
-  Graph g = build(R"(nodes:
-  src:
-    type: csv_source
-    params:
-      path: )" + path +
-                  R"(
-      outputs:
-        gyro: {type: vector3, columns: [gx, gy, gz]}
-        accel: {type: vector3, columns: [ax, ay, az]}
-        q: {type: quaternion, columns: [qw, qx, qy, qz]}
-        movement: {type: flag, columns: [movement]}
-  out: {type: csv_sink, params: {path: )" +
-                  out_ + R"(, inputs: [accel, q, movement]}}
-connections:
-  - src.accel -> out.accel
-  - src.q -> out.q
-  - src.movement -> out.movement
-)");
-  const RunSummary s = g.run();
-  EXPECT_EQ(s.samples, rows);
-  EXPECT_EQ(report_count(s, "src", "q: invalid (missing cells)"), q_missing);
-  EXPECT_EQ(report_count(s, "src", "rows skipped: time not increasing"), -1);  // none
-  double out_ax = 0.0, out_qw = 0.0;
-  std::int64_t out_rows = 0, out_q_missing = 0, out_moving = 0;
-  std::vector<std::string> header;
-  for (const auto& r : output(&header)) {
-    ++out_rows;
-    out_ax += r[1];
-    if (std::isnan(r[4])) {
-      ++out_q_missing;
-    } else {
-      out_qw += r[4];
-    }
-    out_moving += r[8] == 1.0;
-  }
-  EXPECT_EQ(header[4], "q.w");
-  EXPECT_EQ(header[8], "movement");
-  EXPECT_EQ(out_rows, rows);
-  EXPECT_EQ(out_q_missing, q_missing);
-  EXPECT_EQ(out_moving, moving);
-  EXPECT_EQ(out_ax, sum_ax);  // same numbers summed in the same order: bit-identical
-  EXPECT_EQ(out_qw, sum_qw);
-}
-
 TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
   const auto in = file("in.csv", "t,ax,ay\n0,1,2\n");
   const auto expect_error = [&](const std::string& outputs, int line, const std::string& fragment) {
@@ -451,4 +268,4 @@ TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
 }
 
 }  // namespace
-}  // namespace fusegraph
+}  // namespace fusegraph::csv_nodes_test
