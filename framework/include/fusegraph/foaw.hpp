@@ -53,6 +53,14 @@ class FoawRing {
     if (capacity < 2) throw std::invalid_argument("FoawRing: capacity must be at least 2");
     capacity_ = capacity;
     data_.assign(static_cast<std::size_t>(2 * capacity), Sample::Zero());
+    // Reciprocal tables (so that the O(N) scan needs no division): 1/n and 6/(n(n+1)(n+2)).
+    inv_n_.assign(static_cast<std::size_t>(capacity), 0.0);
+    inv_best_.assign(static_cast<std::size_t>(capacity), 0.0);
+    for (int n = 1; n < capacity; ++n) {
+      const double dn = n;
+      inv_n_[n] = 1.0 / dn;
+      inv_best_[n] = 6.0 / (dn * (dn + 1.0) * (dn + 2.0));
+    }
     clear();
   }
   void clear() {
@@ -74,9 +82,13 @@ class FoawRing {
   const Sample* newest() const { return data_.data() + head_; }
   int size() const { return size_; }
   int capacity() const { return capacity_; }
+  /// 1/n and the best-fit factor 6/(n(n+1)(n+2)) for 1 ≤ n < capacity().
+  const double* inverse_n() const { return inv_n_.data(); }
+  const double* inverse_best() const { return inv_best_.data(); }
 
  private:
   std::vector<Sample> data_;
+  std::vector<double> inv_n_, inv_best_;
   int capacity_ = 0;
   int head_ = 0;
   int size_ = 0;
@@ -130,31 +142,31 @@ FoawEstimate<C> foaw_estimate(const FoawRing<C>& ring, const FoawOptions<C>& opt
   if (n_max < 1) return out;
   const auto* y = ring.newest();
   const Vec& y0 = y[0];
+  const double* inv_n = ring.inverse_n();
+  const double* inv_best = ring.inverse_best();
+  const double inv_t = 1.0 / opt.period;
+  const bool best = opt.fit == FoawFit::kBest;
   const double inf = std::numeric_limits<double>::infinity();
   Vec lo = Vec::Constant(-inf), hi = Vec::Constant(inf);  // ∩ I_j over j = 1..n−1
   // Running sums of the differences d_i = y0 − y_i: Σ(n − 2i)·y_i = −Σ(n − 2i)·d_i because
   // Σ_{i=0..n}(n − 2i) = 0; differences avoid cancellation when |y| ≫ the window's spread.
   Vec s0 = Vec::Zero(), s1 = Vec::Zero();  // Σ_{i≤n} d_i, Σ_{i≤n} i·d_i
+  Vec d_prev = Vec::Zero();                // d_{n−1}
   for (int n = 1; n <= n_max; ++n) {
-    if (n >= 2) {  // add I_{n−1}: the previous end point joins the band test
-      const int j = n - 1;
-      const double jt = j * opt.period;
-      const Vec diff = y0 - y[j];
-      lo = lo.cwiseMax(((diff - opt.band) / jt).eval());
-      hi = hi.cwiseMin(((diff + opt.band) / jt).eval());
+    if (n >= 2) {  // add I_{n−1} = [(d_{n−1} − d)/((n−1)T), (d_{n−1} + d)/((n−1)T)]
+      const double scale = inv_n[n - 1] * inv_t;
+      lo = lo.cwiseMax(((d_prev - opt.band) * scale).eval());
+      hi = hi.cwiseMin(((d_prev + opt.band) * scale).eval());
     }
     const Vec dn = y0 - y[n];
     s0 += dn;
     s1 += static_cast<double>(n) * dn;
-    Vec b;
-    if (opt.fit == FoawFit::kEnd) {
-      b = dn / (n * opt.period);
-    } else {
-      b = (2.0 * s1 - static_cast<double>(n) * s0) / foaw_best_fit_denominator(n, opt.period);
-    }
+    const Vec b = best ? Vec((2.0 * s1 - static_cast<double>(n) * s0) * (inv_best[n] * inv_t))
+                       : Vec(dn * (inv_n[n] * inv_t));
     if (n >= 2 && ((b.array() < lo.array()).any() || (b.array() > hi.array()).any())) break;
     out.slope = b;
     out.window = n;
+    d_prev = dn;
   }
   return out;
 }

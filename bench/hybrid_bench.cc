@@ -1,0 +1,220 @@
+// ns per sample of the hybrid-filter blocks (ALGORITHM §5) and of the seed's hybrid pipeline
+// through the graph, one core, data in memory (DESIGN "Performance": pipeline ≤ 300 ns with the
+// default adaptive-window cap, ≤ 100 ns without it). Also FOAW O(N) vs the O(N²) pseudo-code.
+// Data: the synthetic gait of tests/plugins/hybrid_sim.hpp (quasi-static 40 % of each cycle).
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "../plugins/gravity_monitor/gravity_monitor.hpp"
+#include "../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
+#include "../tests/plugins/hybrid_sim.hpp"
+#include "fusegraph/foaw.hpp"
+#include "fusegraph/graph.hpp"
+#include "fusegraph/plugin.hpp"
+
+namespace {
+
+using namespace fusegraph;
+
+const std::vector<test::GaitSample>& gait() {
+  static const std::vector<test::GaitSample> data = [] {
+    test::GaitScenario s;
+    s.duration = 100.0;  // 20 000 samples
+    return test::generate_gait(s);
+  }();
+  return data;
+}
+
+// A source that replays the in-memory gait forever (the clock of the benchmark graphs).
+class MemoryImuSource final : public Source {
+ public:
+  void configure(const Params& p, Ports& ports) override {
+    limit_ = p.integer("samples", 1000000, "samples to deliver", Check::at_least(1));
+    ports.output("gyro", types::kVector3, gyro_, "rad/s");
+    ports.output("accel", types::kVector3, accel_, "m/s²");
+  }
+  void start() override { k_ = 0; }
+  bool advance(double* time) override {
+    if (k_ >= limit_) return false;
+    const auto& d = gait()[k_ % gait().size()];
+    *time = 0.005 * k_;
+    gyro_.set(d.gyro, *time);
+    accel_.set(d.accel, *time);
+    ++k_;
+    return true;
+  }
+  void step(const Tick&) override {}
+
+ private:
+  long limit_ = 0, k_ = 0;
+  OutputPort<3> gyro_, accel_;
+};
+FUSEGRAPH_REGISTER_NODE(MemoryImuSource, "bench_memory_imu", "in-memory gait replay (bench)");
+
+void BM_GravityMonitor(benchmark::State& state) {
+  hybrid::GravityMonitorConfig c;
+  c.gyro_gate = 1.5;
+  c.vector_test = state.range(0) != 0;
+  hybrid::GravityMonitor f1(c);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& d = gait()[k++ % gait().size()];
+    benchmark::DoNotOptimize(f1.step(d.accel, &d.gyro).qri);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GravityMonitor)->Arg(0)->Arg(1)->ArgName("vector_test");
+
+// FOAW on a static noisy signal (windows reach N: the worst case), 2 channels.
+template <bool kLinear>
+void BM_Foaw(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  FoawOptions<2> opt;
+  opt.max_window = n;
+  opt.fit = state.range(1) ? FoawFit::kBest : FoawFit::kEnd;
+  opt.band = Eigen::Vector2d::Constant(5.0 * 1.5e-3);
+  FoawRing<2> ring(n + 1);
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> noise(0.0, 1.5e-3);
+  std::vector<Eigen::Vector2d> samples(4096);
+  for (auto& s : samples) s = Eigen::Vector2d(0.1 + noise(rng), -0.2 + noise(rng));
+  std::size_t k = 0;
+  long windows = 0;
+  for (auto _ : state) {
+    ring.push(samples[k++ % samples.size()]);
+    const auto est = kLinear ? foaw_estimate(ring, opt) : foaw_estimate_quadratic(ring, opt);
+    windows += est.window;
+    benchmark::DoNotOptimize(est.slope);
+  }
+  state.counters["mean_window"] = static_cast<double>(windows) / state.iterations();
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Foaw<true>)->ArgsProduct({{25, 100}, {0, 1}})->ArgNames({"N", "best"});
+BENCHMARK(BM_Foaw<false>)->ArgsProduct({{25, 100}, {0, 1}})->ArgNames({"N", "best"});
+
+// The estimator class alone: 0 = standard KF, 1 = hybrid without FOAW (F2 never updates),
+// 2 = hybrid with its internal FOAW (N = 100).
+void BM_HybridEstimator(benchmark::State& state) {
+  hybrid::HybridConfig c;
+  c.mode = state.range(0) == 0 ? hybrid::HybridMode::kStandard : hybrid::HybridMode::kHybrid;
+  c.internal_window = state.range(0) == 2;
+  c.angle.propagation = state.range(1) ? hybrid::Propagation::kEuler : hybrid::Propagation::kExact;
+  hybrid::HybridOrientationEstimator est(c);
+  hybrid::GravityMonitorConfig mc;
+  mc.gyro_gate = 1.5;
+  hybrid::GravityMonitor f1(mc);
+  // Precompute the QRI so that only the estimator is timed.
+  std::vector<std::pair<bool, bool>> switches;
+  for (const auto& d : gait()) {
+    const auto& m = f1.step(d.accel, &d.gyro);
+    switches.emplace_back(m.qri, m.gamma_f);
+  }
+  std::size_t k = 0;
+  hybrid::HybridInput in;
+  for (auto _ : state) {
+    const std::size_t i = k++ % gait().size();
+    in.gyro = gait()[i].gyro;
+    in.accel = gait()[i].accel;
+    in.qri = switches[i].first;
+    in.gamma_f = switches[i].second;
+    benchmark::DoNotOptimize(est.step(in).euler);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HybridEstimator)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"variant", "euler"});
+
+Registry& registry() {
+  static Registry r = [] {
+    Registry reg;
+    reg.add_static(detail::local_manifest());
+    return reg;
+  }();
+  return r;
+}
+
+const char* kSourceYaml = "  imu: {type: bench_memory_imu, params: {samples: SAMPLES}}\n";
+
+std::string pipeline(int variant) {
+  std::string y = "nodes:\n";
+  y += kSourceYaml;
+  switch (variant) {
+    case 0:  // the source alone (graph + source overhead)
+      y += "connections: []\n";
+      break;
+    case 1:  // the seed's hybrid pipeline: gravity monitor, adaptive window (N = 100), hybrid
+      y += R"(  monitor: {type: gravity_monitor}
+  window: {type: adaptive_window, params: {N: 100}}
+  hybrid: {type: hybrid_filter, params: {internal_window: false}}
+connections:
+  - imu.accel -> monitor.accel
+  - imu.gyro -> monitor.gyro
+  - imu.accel -> window.accel
+  - monitor.qri -> window.qri
+  - imu.gyro -> hybrid.gyro
+  - imu.accel -> hybrid.accel
+  - monitor.qri -> hybrid.qri
+  - monitor.gamma_f -> hybrid.gamma_f
+  - window.gamma_aew -> hybrid.gamma_aew
+  - window.window -> hybrid.window
+  - window.rate -> hybrid.rate
+)";
+      break;
+    case 2:  // without the adaptive window
+      y += R"(  monitor: {type: gravity_monitor}
+  hybrid: {type: hybrid_filter, params: {internal_window: false}}
+connections:
+  - imu.accel -> monitor.accel
+  - imu.gyro -> monitor.gyro
+  - imu.gyro -> hybrid.gyro
+  - imu.accel -> hybrid.accel
+  - monitor.qri -> hybrid.qri
+  - monitor.gamma_f -> hybrid.gamma_f
+)";
+      break;
+    case 3:  // the standard KF
+      y += R"(  kf: {type: hybrid_filter, params: {mode: standard}}
+connections:
+  - imu.gyro -> kf.gyro
+  - imu.accel -> kf.accel
+)";
+      break;
+  }
+  return y;
+}
+
+void BM_GraphPipeline(benchmark::State& state) {
+  const long samples = 200000;
+  std::string yaml = pipeline(static_cast<int>(state.range(0)));
+  yaml.replace(yaml.find("SAMPLES"), 7, std::to_string(samples));
+  GraphOptions o;
+  o.registry = &registry();
+  o.scan_plugins = false;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Graph g = Graph::from_yaml(yaml, "bench.yaml", ".", o);
+    g.start();
+    state.ResumeTiming();
+    while (g.step()) {
+    }
+    state.PauseTiming();
+    g.finish();
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(state.iterations() * samples);
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * samples),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GraphPipeline)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->ArgName("variant")
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
