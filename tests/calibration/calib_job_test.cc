@@ -185,3 +185,38 @@ TEST(CalibNoise, NoiseYamlFromAStaticLog) {
               noise.gyroscope->rate_random_walk * noise.gyroscope->rate_random_walk, 1e-20);
   EXPECT_EQ(noise.sample_rate, 200.0);
 }
+
+TEST(CalibJob, NoiseModeWritesANoiseFile) {
+  TempDir dir;
+  fs::create_directories(dir.path / "logs");
+  ImuLog log;  // 5 min at rest, white noise only
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::size_t n = 60000;
+  log.accel_names = {"a0", "a1", "a2"};
+  log.gyro_names = {"w0", "w1", "w2"};
+  log.accel.assign(3, std::vector<double>(n));
+  log.gyro.assign(3, std::vector<double>(n));
+  log.temperature.assign(n, 25.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    log.time.push_back(static_cast<double>(i) / 200.0);
+    for (std::size_t j = 0; j < 3; ++j) {
+      log.accel[j][i] = 202.0 * (0.02 * g(rng)) + (j == 2 ? 1980.0 : 0.0);
+      log.gyro[j][i] = 16.4 * 180.0 / M_PI * (0.004 * g(rng));
+    }
+  }
+  write_log(log, dir.path / "logs/static.csv");
+  std::ofstream(dir.path / "job.yaml") << std::string(kJob) + "mode: noise\n";
+  const auto outcomes =
+      run_calibration_job(load_calibration_job((dir.path / "job.yaml").string()), 1, false);
+  ASSERT_EQ(outcomes.size(), 1u);
+  ASSERT_TRUE(outcomes[0].ok()) << outcomes[0].error;
+  EXPECT_TRUE(outcomes[0].output.ends_with("unit.noise.yaml"));
+  const fusegraph::ImuNoise noise = fusegraph::load_imu_noise(outcomes[0].output);
+  ASSERT_TRUE(noise.accelerometer && noise.gyroscope);
+  // Nominal gains convert exactly here (202 for x, y; 208 for z: z's σ is 202/208 · 0.02).
+  const double acc_rms = std::sqrt((2 * 0.02 * 0.02 + std::pow(0.02 * 202 / 208, 2)) / 3);
+  EXPECT_NEAR(noise.accelerometer->sigma_per_sample, acc_rms, 0.03 * acc_rms);
+  EXPECT_NEAR(noise.gyroscope->sigma_per_sample, 0.004, 0.03 * 0.004);
+  EXPECT_NEAR(noise.sample_rate, 200.0, 1e-6);
+}

@@ -30,6 +30,7 @@ struct Truth {
   double hold_s = 3.0, move_s = 1.5, init_s = 30.0;
   double saturation = 1e300;  // raw values are clipped here (|V| ≤ saturation)
   Eigen::Matrix3d accel_misalignment = Eigen::Matrix3d::Identity();  // x_body = T · x_axes
+  Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Identity();
   unsigned seed = 7;
 };
 
@@ -81,7 +82,9 @@ inline fusegraph::calib::ImuLog generate(const Truth& t) {
     log.accel_names.push_back("a" + std::to_string(j));
   for (std::size_t j = 0; j < t.gyro.size(); ++j) log.gyro_names.push_back("w" + std::to_string(j));
   const double dt = 1.0 / t.rate;
-  auto emit = [&](const Eigen::Quaterniond& q, const Eigen::Vector3d& w, double temp) {
+  const Eigen::Matrix3d gyro_axes_from_body = t.gyro_misalignment.inverse();
+  auto emit = [&](const Eigen::Quaterniond& q, const Eigen::Vector3d& w_body, double temp) {
+    const Eigen::Vector3d w = gyro_axes_from_body * w_body;
     const Eigen::Vector3d f =
         t.accel_misalignment.inverse() * (q.conjugate() * Eigen::Vector3d(0, 0, t.gravity));
     const double dT = temp - 25.0;

@@ -158,3 +158,18 @@ TEST(CalibSynthetic, AccelerometerMisalignmentIsRecovered) {
   EXPECT_GT(plain.calibration.accelerometer.residual_rms,
             5 * r.calibration.accelerometer.residual_rms);
 }
+
+TEST(CalibSynthetic, GyroMisalignmentIsRecovered) {
+  synthetic::Truth truth = synthetic::triad_truth();
+  truth.gyro_misalignment << 1, 0.01, -0.006, -0.004, 1, 0.008, 0.007, -0.003, 1;
+  auto o = synthetic::options_for(truth);
+  o.gyro_misalignment = true;
+  const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
+  const Eigen::Matrix3d& t = r.calibration.gyroscope.misalignment;
+  const double err = (t - truth.gyro_misalignment).cwiseAbs().maxCoeff();
+  std::printf("gyro misalignment error %.2e\n", err);
+  EXPECT_LT(err, 1e-3);
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(std::fabs(r.calibration.gyroscope.channels[j].gain / truth.gyro[j].gain - 1), 1e-3);
+  }
+}
