@@ -92,13 +92,13 @@ void CsvSource::start() {
   options.delimiter = delimiter_;
   reader_ = std::make_unique<CsvReader>(path_, options);
   std::vector<int> selection;
-  const auto lookup = [&](const std::string& column, const Location& where,
-                          const std::string& key) {
+  const auto lookup = [&](const std::string& column, const Location& where, const std::string& key,
+                          const std::string& hint) {
     const int index = reader_->find_column(column);
     if (index < 0) {
       throw ConfigError(where, key,
                         "column '" + column + "' is not in the header of " + path_ + " (" +
-                            join(reader_->header()) + ")");
+                            join(reader_->header()) + ")" + hint);
     }
     try {
       return reader_->column(column);  // also rejects a name the header has twice
@@ -106,12 +106,15 @@ void CsvSource::start() {
       throw ConfigError(where, key, e.what());
     }
   };
-  if (!rate_)
-    selection.push_back(lookup(time_column_, time_where_, "nodes." + name() + ".params.time"));
+  if (!rate_) {
+    selection.push_back(lookup(time_column_, time_where_, "nodes." + name() + ".params.time",
+                               "; set 'time' to the time column, or 'rate' if there is none"));
+  }
   for (auto& o : outputs_) {
     o->first_slot = static_cast<int>(selection.size());
-    for (const auto& c : o->columns)
-      selection.push_back(lookup(c, o->columns_where, o->columns_key));
+    for (const auto& c : o->columns) {
+      selection.push_back(lookup(c, o->columns_where, o->columns_key, ""));
+    }
     o->invalid = 0;
   }
   pending_row_.assign(selection.size(), 0.0);

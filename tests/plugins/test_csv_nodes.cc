@@ -265,6 +265,23 @@ TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
   expect_error("        a: {type: scalar, columns: [ax], scale: [1, 2]}\n", 7,
                "expected 1 number, got 2");
   EXPECT_FALSE(fs::exists(out_));
+
+  // No time column and no rate: the error points at the params and says what to do.
+  const auto no_time = file("no_time.csv", "ax\n1\n");
+  try {
+    Graph g = build("nodes:\n  src:\n    type: csv_source\n    params:\n      path: " + no_time +
+                    "\n      outputs: {a: {type: scalar, columns: [ax]}}\n"
+                    "  out: {type: csv_sink, params: {path: " +
+                    out_ + ", inputs: [a]}}\nconnections:\n  - src.a -> out.a\n");
+    g.run();
+    FAIL() << "no error for a missing time column";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where().line, 5) << e.what();
+    EXPECT_NE(std::string(e.what()).find("column 't' is not in the header of " + no_time +
+                                         " (ax); set 'time' to the time column, or 'rate'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
