@@ -2,3 +2,8 @@
 fusegraph_add_test(test_kalman_filter_node
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_kalman_filter_node.cc
   LIBRARIES kalman_filter_objects csv_source_objects csv_sink_objects plugin_entry)
+if(TARGET extended_kalman_filter_objects)
+  fusegraph_add_test(test_extended_kalman_filter_node
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_extended_kalman_filter_node.cc
+    LIBRARIES extended_kalman_filter_objects csv_source_objects csv_sink_objects plugin_entry)
+endif()

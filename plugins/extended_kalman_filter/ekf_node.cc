@@ -1,0 +1,198 @@
+#include "ekf_node.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "fusegraph/plugin.hpp"
+
+namespace fusegraph::ekf {
+
+namespace {
+bool usable_accel(const InputPort<3>& a) {
+  if (!a.valid()) return false;
+  const auto v = a.value();
+  return v.allFinite() && v.squaredNorm() > 0.0;
+}
+}  // namespace
+
+void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
+  const bool describing = p.describing();
+  const std::string model =
+      p.text("model", "orientation",
+             "orientation (roll, pitch, yaw + gyro bias; accel always on) or six_state (ALGORITHM "
+             "§6: θ, η, Φ = [[I, T·I], [0, A_ηp]], switched rows)",
+             {"orientation", "six_state"});
+  six_state_ = model == "six_state";
+  const double rate =
+      p.number("sample_rate", 200.0, "IMU sample rate (T = 1/rate)", Check::positive(), "Hz");
+  const double gravity =
+      p.number("gravity", 9.81, "gravity magnitude g", Check::positive(), "m/s²");
+  const double gyro_noise =
+      p.number("gyro_noise", 2e-3, "gyro white noise σ_ω per sample", Check::positive(), "rad/s");
+  const double accel_noise = p.number("accel_noise", 0.05, "accelerometer noise σ_a per sample",
+                                      Check::positive(), "m/s²");
+  const double rate_floor =
+      p.number("rate_floor", 0.0, "extra angle diffusion σ_fl (Q' angle block)",
+               Check::nonnegative(), "rad/s");
+  const double quasi_static =
+      p.number("quasi_static", 0.1, "tolerated residual acceleration σ_qs (adds (σ_qs/g)² to R)",
+               Check::nonnegative(), "m/s²");
+  const double angle0 =
+      p.number("initial_angle_std", 0.035, "initial roll/pitch std", Check::positive(), "rad");
+  const double yaw0 =
+      p.number("initial_yaw_std", 1e-3, "initial yaw std", Check::positive(), "rad");
+
+  if (!six_state_ || describing) {
+    OrientationEkfSettings s;
+    s.sample_time = 1.0 / rate;
+    s.gravity = gravity;
+    s.gyro_noise = gyro_noise;
+    s.accel_noise = accel_noise;
+    s.rate_floor = rate_floor;
+    s.quasi_static = quasi_static;
+    s.initial_angle_std = angle0;
+    s.initial_yaw_std = yaw0;
+    s.exact_propagation =
+        p.text("propagation", "exact",
+               "orientation: exact (q ⊗ exp(ωT), ALGORITHM §13.2) or euler (θ += T·E(θ)ω, §1.2)",
+               {"exact", "euler"}) == "exact";
+    s.bias_random_walk =
+        p.number("bias_random_walk", 1e-4, "orientation: gyro bias random walk σ_b",
+                 Check::nonnegative(), "rad/s/√s");
+    s.initial_bias_std = p.number("initial_bias_std", 0.01, "orientation: initial bias std",
+                                  Check::positive(), "rad/s");
+    const std::vector<double> b0 =
+        p.numbers("initial_bias", {0.0, 0.0, 0.0}, "orientation: initial gyro bias", {}, "rad/s");
+    if (b0.size() != 3) p.fail("initial_bias", "expected 3 numbers");
+    s.initial_bias = Eigen::Vector3d(b0[0], b0[1], b0[2]);
+    orientation_ = std::make_unique<OrientationEkf>(s);
+  }
+  if (six_state_ || describing) {
+    SixStateEkfSettings s;
+    s.sample_time = 1.0 / rate;
+    s.gravity = gravity;
+    s.gyro_noise = gyro_noise;
+    s.accel_noise = accel_noise;
+    s.rate_floor = rate_floor;
+    s.quasi_static = quasi_static;
+    s.initial_angle_std = angle0;
+    s.initial_yaw_std = yaw0;
+    const std::vector<double> tau = p.numbers(
+        "tau", {100.0}, "six_state: gyro error time constants τ (1 or 3 values); a = −exp(−T/τ)",
+        Check::positive(), "s");
+    if (tau.size() != 1 && tau.size() != 3) p.fail("tau", "expected 1 or 3 numbers");
+    s.tau = tau.size() == 1 ? Eigen::Vector3d::Constant(tau[0])
+                            : Eigen::Vector3d(tau[0], tau[1], tau[2]);
+    s.eta_std = p.number("eta_std", 0.01, "six_state: stationary std of the gyro error η",
+                         Check::positive(), "rad/s");
+    s.initial_eta_std =
+        p.number("initial_eta_std", 0.01, "six_state: initial η std", Check::positive(), "rad/s");
+    s.tilt_rate_noise = p.number("tilt_rate_noise", 0.02, "six_state: tilt-rate measurement std",
+                                 Check::positive(), "rad/s");
+    tilt_rate_input_ = p.boolean("tilt_rate_input", false,
+                                 "six_state: declare input tilt_rate (θ̇_a, rows 3–4 of z)");
+    switch_inputs_ =
+        p.boolean("switch_inputs", false,
+                  "six_state: declare flag inputs gamma_theta, gamma_d (else both on)");
+    six_ = std::make_unique<SixStateEkf>(s);
+  }
+  if (describing) six_state_ = false;
+  const int m = six_state_ ? 4 : 2;
+  ports.input("gyro", types::kVector3, gyro_in_, "body rate ω, rad/s");
+  ports.input("accel", types::kVector3, accel_in_, "specific force f, m/s²");
+  if (six_state_ && tilt_rate_input_)
+    ports.input("tilt_rate", types::vector(2), tilt_rate_in_, "tilt rate θ̇_a, rad/s");
+  if (six_state_ && switch_inputs_) {
+    ports.input("gamma_theta", types::kFlag, gamma_theta_in_, "γ_θ: use the tilt rows");
+    ports.input("gamma_d", types::kFlag, gamma_d_in_, "γ_d: use the tilt-rate rows");
+  }
+  ports.output("euler", types::kEuler, euler_out_, "roll, pitch, yaw (rad)");
+  ports.output("quaternion", types::kQuaternion, quaternion_out_, "w, x, y, z (sensor→world)");
+  ports.output("bias", types::kVector3, bias_out_,
+               six_state_ ? "η, Euler-rate gyro error (rad/s)" : "gyro bias (rad/s)");
+  ports.output("covariance", types::covariance(6), cov_out_, "state covariance P");
+  ports.output("innovation", types::vector(m), innov_out_, "y − h(x⁻)");
+  ports.output("S", types::covariance(m), s_out_, "innovation covariance");
+  ports.output("nis", types::kScalar, nis_out_, "normalised innovation squared");
+}
+
+void ExtendedKalmanFilterNode::reset() {
+  if (orientation_) orientation_->reset();
+  if (six_) six_->reset();
+  last_gyro_.setZero();
+  gyro_missing_ = accel_missing_ = 0;
+}
+
+template <class Estimator>
+void ExtendedKalmanFilterNode::publish(const Estimator& est, const Eigen::Vector3d& bias,
+                                       bool updated, double time) {
+  euler_out_.set(est.euler(), time);
+  quaternion_out_.set(rotation::to_wxyz(est.quaternion()), time);
+  bias_out_.set(bias, time);
+  cov_out_.set(est.filter().covariance().reshaped(), time);
+  const auto& d = est.filter().diagnostics();
+  if (updated) {
+    innov_out_.set(d.innovation(), time);
+    s_out_.set(d.S().reshaped(), time);
+    nis_out_.set(d.nis(), time);
+  } else {
+    innov_out_.invalidate(time);
+    s_out_.invalidate(time);
+    nis_out_.invalidate(time);
+  }
+}
+
+void ExtendedKalmanFilterNode::step(const Tick& tick) {
+  if (gyro_in_.valid() && gyro_in_.value().allFinite()) {
+    last_gyro_ = gyro_in_.value();
+  } else {
+    ++gyro_missing_;  // zero-order hold of the last good sample
+  }
+  const bool accel_ok = usable_accel(accel_in_);
+  if (!accel_ok) ++accel_missing_;
+  const Eigen::Vector3d accel =
+      accel_ok ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Zero();
+  bool ready = false, updated = false;
+  if (six_state_) {
+    Eigen::Vector2d rate = Eigen::Vector2d::Zero();
+    bool rate_ok = false;
+    if (tilt_rate_input_ && tilt_rate_in_.valid() && tilt_rate_in_.value().allFinite()) {
+      rate = tilt_rate_in_.value();
+      rate_ok = true;
+    }
+    const bool g_theta = switch_inputs_ ? gamma_theta_in_.on() : true;
+    const bool g_d = switch_inputs_ ? gamma_d_in_.on() : true;
+    ready = six_->step(last_gyro_, accel, accel_ok, rate, rate_ok, g_theta, g_d);
+    updated = ready && six_->last_mask() != 0 && six_->filter().last_update_ok();
+    if (ready) publish(*six_, six_->eta(), updated, tick.time);
+  } else {
+    ready = orientation_->step(last_gyro_, accel, accel_ok);
+    updated = ready && orientation_->updated();
+    if (ready) publish(*orientation_, orientation_->bias(), updated, tick.time);
+  }
+  if (!ready) {
+    euler_out_.invalidate(tick.time);
+    quaternion_out_.invalidate(tick.time);
+    bias_out_.invalidate(tick.time);
+    cov_out_.invalidate(tick.time);
+    innov_out_.invalidate(tick.time);
+    s_out_.invalidate(tick.time);
+    nis_out_.invalidate(tick.time);
+  }
+}
+
+void ExtendedKalmanFilterNode::report(Report& r) const {
+  r.count("gyro_missing", gyro_missing_, "invalid/non-finite gyro: last good sample held");
+  r.count("accel_missing", accel_missing_, "invalid/non-finite/zero accelerometer: predict only");
+  const std::int64_t clamps = six_state_ ? six_->pitch_clamps() : orientation_->pitch_clamps();
+  const std::int64_t refused = six_state_ ? six_->refused() : orientation_->refused();
+  r.count("pitch_clamped", clamps, "pitch held at ±89° (ALGORITHM §9)");
+  r.count("updates_refused", refused, "S not SPD or non-finite prediction");
+}
+
+}  // namespace fusegraph::ekf
+
+FUSEGRAPH_REGISTER_NODE(
+    fusegraph::ekf::ExtendedKalmanFilterNode, "extended_kalman_filter",
+    "orientation EKF (ceres::Jet Jacobians): standard or the seed's 6-state model");

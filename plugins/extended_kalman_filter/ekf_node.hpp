@@ -1,0 +1,70 @@
+// extended_kalman_filter: orientation from gyro + accelerometer with an EKF whose Jacobians come
+// from ceres::Jet (framework/include/fusegraph/extended_kalman_filter.hpp). Two models:
+//   model: orientation  roll, pitch, yaw + 3 gyro biases; gyro drives the prediction, the
+//                       accelerometer tilt is the measurement, always on (the seed's "standard"
+//                       filter; orientation_ekf.hpp, ALGORITHM §1, §5.5, §13)
+//   model: six_state    the seed's 6-state model θ, η with Φ = [[I, T·I], [0, A_ηp]] and
+//                       row-switched measurements (six_state_ekf.hpp, ALGORITHM §6)
+//
+// Ports:
+//   in  gyro         vector3         body rate, rad/s
+//   in  accel        vector3         specific force, m/s²
+//   in  tilt_rate    vector<2>       six_state with tilt_rate_input: θ̇_a (rad/s), e.g. FOAW
+//   in  gamma_theta  flag            six_state with switch_inputs: gates the tilt rows (γ_θ)
+//   in  gamma_d      flag            six_state with switch_inputs: gates the tilt-rate rows (γ_d)
+//   out euler        euler           roll, pitch, yaw (rad), ZYX, sensor→world
+//   out quaternion   quaternion      w, x, y, z of the same rotation (w ≥ 0)
+//   out bias         vector3         orientation: gyro bias b (rad/s); six_state: η (rad/s)
+//   out covariance   covariance<6>   P of the state
+//   out innovation   vector<m>       m = 2 (orientation) or 4 (six_state); invalid if no update
+//   out S            covariance<m>   innovation covariance; invalid if no update
+//   out nis          scalar          eᵀS⁻¹e over the rows used; invalid if no update
+// Outputs are invalid until the first usable accelerometer sample has initialised the filter.
+//
+// Parameters (units; defaults): see README.md and `fusegraph plugins extended_kalman_filter`.
+// Bad input: a gyro sample that is invalid or not finite is replaced by the last good one
+// (counted: gyro_missing); an accelerometer sample that is invalid, not finite or zero is a
+// missing measurement (counted: accel_missing; predict only). Pitch is held at |θ2| ≤ 89°
+// (counted: pitch_clamped). The outputs are never NaN.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+
+#include "fusegraph/node.hpp"
+#include "orientation_ekf.hpp"
+#include "six_state_ekf.hpp"
+
+namespace fusegraph::ekf {
+
+class ExtendedKalmanFilterNode final : public Node {
+ public:
+  void configure(const Params& p, Ports& ports) override;
+  void start() override { reset(); }
+  void step(const Tick& tick) override;
+  void reset() override;
+  void report(Report& r) const override;
+
+ private:
+  template <class Estimator>
+  void publish(const Estimator& est, const Eigen::Vector3d& bias, bool updated, double time);
+
+  bool six_state_ = false;
+  bool tilt_rate_input_ = false, switch_inputs_ = false;
+  std::unique_ptr<OrientationEkf> orientation_;
+  std::unique_ptr<SixStateEkf> six_;
+  Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
+  std::int64_t gyro_missing_ = 0, accel_missing_ = 0;
+
+  InputPort<3> gyro_in_, accel_in_;
+  InputPort<2> tilt_rate_in_;
+  InputPort<1> gamma_theta_in_, gamma_d_in_;
+  OutputPort<3> euler_out_, bias_out_;
+  OutputPort<4> quaternion_out_;
+  OutputPort<36> cov_out_;
+  OutputPort<Eigen::Dynamic> innov_out_, s_out_;
+  OutputPort<1> nis_out_;
+};
+
+}  // namespace fusegraph::ekf

@@ -1,0 +1,108 @@
+// Orientation EKF: the seed's "standard" filter with the accelerometer always on (ALGORITHM §1,
+// §5.5 with γ_θ = 1, §13 "standard KF"), written as an ExtendedKalmanFilter model.
+//
+// State x = [θ1 roll, θ2 pitch, θ3 yaw (rad), b1, b2, b3 gyro bias (rad/s)], input u = ω gyro
+// (rad/s, body), measurement y = [θ_a1, θ_a2] = tilt(f) of the accelerometer (§1.3).
+//   propagation `exact` (default, §1.2/§13.2):  q(θ⁺) = q(θ) ⊗ exp((ω − b)·T),  b⁺ = b
+//   propagation `euler` (the seed's update):    θ⁺ = θ + T·E(θ)·(ω − b),      b⁺ = b
+//   h(x) = [θ1, θ2]
+//   Q_k = F_u U F_uᵀ + Q',  U = σ_ω² I,  Q' = diag(T²σ_fl² I₃, T σ_b² I₃)    (seed EKF slide, §6.3)
+//   R   = J(θ̄) Σ_a J(θ̄)ᵀ + (σ_qs/g)² I,  Σ_a = σ_a² I                         (§1.3, §5.5)
+// Initialisation: roll, pitch from the first valid accelerometer sample, yaw 0, bias b0.
+// Pitch is held inside |θ2| ≤ 89° (rotation::kMaxPitch, ALGORITHM §9): an Euler-angle state
+// cannot pass gimbal lock, so the filter clamps the pitch state there (counted) and stays finite.
+// Roll and yaw are wrapped to (−π, π]; the roll innovation is wrapped too.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "fusegraph/extended_kalman_filter.hpp"
+#include "fusegraph/rotation.hpp"
+
+namespace fusegraph::ekf {
+
+struct OrientationModel {
+  static constexpr int kStates = 6, kInputs = 3, kMeasurements = 2;
+  double dt = 0.005;
+  bool exact = true;
+
+  template <typename T>
+  Eigen::Matrix<T, 6, 1> f(const Eigen::Matrix<T, 6, 1>& x, const Eigen::Matrix<T, 3, 1>& u) const {
+    const rotation::Vec3<T> theta = x.template head<3>();
+    const rotation::Vec3<T> rate = u - x.template tail<3>();
+    rotation::Vec3<T> next;
+    if (exact) {
+      const Eigen::Quaternion<T> q = rotation::euler_to_quaternion<T>(theta);
+      next = rotation::quaternion_to_euler<T>(rotation::propagate_attitude<T>(q, rate, dt));
+    } else {
+      next = theta + T(dt) * (rotation::euler_rate_matrix<T>(theta) * rate);
+    }
+    Eigen::Matrix<T, 6, 1> out;
+    out << next, x.template tail<3>();
+    return out;
+  }
+
+  template <typename T>
+  Eigen::Matrix<T, 2, 1> h(const Eigen::Matrix<T, 6, 1>& x) const {
+    return x.template head<2>();
+  }
+
+  Eigen::Vector2d residual(const Eigen::Vector2d& y, const Eigen::Vector2d& hx) const {
+    return {rotation::wrap_angle(y[0] - hx[0]), y[1] - hx[1]};
+  }
+
+  void normalize(Eigen::Matrix<double, 6, 1>& x) const {
+    x[0] = rotation::wrap_angle(x[0]);
+    x[1] = rotation::clamp_pitch(x[1]);
+    x[2] = rotation::wrap_angle(x[2]);
+  }
+};
+
+struct OrientationEkfSettings {
+  double sample_time = 0.005;  // T, s
+  bool exact_propagation = true;
+  double gravity = 9.81;             // g, m/s²
+  double gyro_noise = 2e-3;          // σ_ω per sample, rad/s
+  double accel_noise = 0.05;         // σ_a per sample, m/s²
+  double bias_random_walk = 1e-4;    // σ_b, rad/s/√s
+  double rate_floor = 0.0;           // σ_fl, rad/s (extra angle diffusion)
+  double quasi_static = 0.1;         // σ_qs, m/s² (tolerated residual acceleration)
+  double initial_angle_std = 0.035;  // rad (≈ 2°) for roll, pitch
+  double initial_yaw_std = 1e-3;     // rad
+  double initial_bias_std = 0.01;    // rad/s
+  Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();
+};
+
+class OrientationEkf {
+ public:
+  using Filter = ExtendedKalmanFilter<OrientationModel>;
+  explicit OrientationEkf(const OrientationEkfSettings& s = {});
+
+  /// One sample. `gyro` must be finite. `accel` is used when `accel_ok` (finite, non-zero).
+  /// Before the first usable accelerometer sample the filter is not initialised (returns false).
+  bool step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok);
+  void reset();
+
+  bool initialised() const { return initialised_; }
+  Eigen::Vector3d euler() const { return filter_.state().head<3>(); }
+  Eigen::Vector3d bias() const { return filter_.state().tail<3>(); }
+  Eigen::Quaterniond quaternion() const {
+    return rotation::euler_to_quaternion<double>(Eigen::Vector3d(euler()));
+  }
+  const Filter& filter() const { return filter_; }
+  /// True if the last step updated with the accelerometer.
+  bool updated() const { return updated_; }
+  std::int64_t pitch_clamps() const { return pitch_clamps_; }
+  std::int64_t refused() const { return refused_; }
+
+ private:
+  OrientationEkfSettings s_;
+  Filter filter_;
+  Eigen::Matrix3d input_cov_;
+  Eigen::Matrix<double, 6, 6> additive_;
+  bool initialised_ = false, updated_ = false;
+  std::int64_t pitch_clamps_ = 0, refused_ = 0;
+};
+
+}  // namespace fusegraph::ekf

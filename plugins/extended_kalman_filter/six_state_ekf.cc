@@ -1,0 +1,80 @@
+#include "six_state_ekf.hpp"
+
+#include <cmath>
+
+namespace fusegraph::ekf {
+
+SixStateEkf::SixStateEkf(const SixStateEkfSettings& s) : s_(s) {
+  filter_.model().dt = s.sample_time;
+  for (int j = 0; j < 3; ++j) {
+    phi_[j] = std::exp(-s.sample_time / s.tau[j]);  // ALGORITHM §6.2 (recommended φ_j)
+    a_[j] = -phi_[j];                               // seed AR convention: ε⁺ = −a ε + ξ
+  }
+  reset();
+}
+
+void SixStateEkf::reset() {
+  initialised_ = false;
+  mask_ = 0;
+  pitch_clamps_ = 0;
+  refused_ = 0;
+}
+
+bool SixStateEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok,
+                       const Eigen::Vector2d& tilt_rate, bool tilt_rate_ok, bool gamma_theta,
+                       bool gamma_d) {
+  mask_ = 0;
+  if (!initialised_) {
+    if (!accel_ok) return false;
+    const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(accel);
+    Filter::StateVector x0;
+    x0 << tilt[0], rotation::clamp_pitch(tilt[1]), 0.0, Eigen::Vector3d::Zero();
+    Filter::StateMatrix p0 = Filter::StateMatrix::Zero();
+    const double a2 = s_.initial_angle_std * s_.initial_angle_std;
+    p0.diagonal() << a2, a2, s_.initial_yaw_std * s_.initial_yaw_std,
+        Eigen::Vector3d::Constant(s_.initial_eta_std * s_.initial_eta_std);
+    filter_.reset(x0, p0);
+    initialised_ = true;
+    return true;
+  }
+  // Linearisation point θ̄ = the latest a-posteriori estimate (ALGORITHM §1.1).
+  const Eigen::Vector3d theta_bar = filter_.state().head<3>();
+  SixStateModel& m = filter_.model();
+  m.e_bar = rotation::euler_rate_matrix<double>(theta_bar);
+  m.a_eta = eta_transition(theta_bar, a_);  // A_ηp = −E D_a E⁻¹ (§6.2)
+  // Q' = blockdiag(T² σ_fl² I, E diag(σ_η² (1 − φ²)) Eᵀ); F_u U F_uᵀ adds T² E Σ_ω Eᵀ (§6.3).
+  Filter::StateMatrix q_add = Filter::StateMatrix::Zero();
+  const double t = s_.sample_time;
+  q_add.topLeftCorner<3, 3>().diagonal().setConstant(t * t * s_.rate_floor * s_.rate_floor);
+  const Eigen::Vector3d drive =
+      (s_.eta_std * s_.eta_std) * (Eigen::Vector3d::Ones() - phi_.cwiseProduct(phi_));
+  q_add.bottomRightCorner<3, 3>() = m.e_bar * drive.asDiagonal() * m.e_bar.transpose();
+  const Eigen::Matrix3d u_cov = Eigen::Matrix3d::Identity() * s_.gyro_noise * s_.gyro_noise;
+  if (!filter_.predict(gyro, u_cov, q_add)) {
+    ++refused_;
+    return true;
+  }
+  if (std::abs(filter_.state()[1]) >= rotation::kMaxPitch) ++pitch_clamps_;
+
+  // Measurement rows, switched (§6.2): rows 1–2 by γ_θ, rows 3–4 by γ_d.
+  if (accel_ok && gamma_theta) mask_ |= 0b0011;
+  if (tilt_rate_ok && gamma_d) mask_ |= 0b1100;
+  if (mask_ == 0) {
+    filter_.skip();
+    return true;
+  }
+  m.rate_from_gyro = m.e_bar.topRows<2>() * gyro;  // D_u u = E_12(θ̄) ω
+  Eigen::Vector4d y = Eigen::Vector4d::Zero();
+  if (mask_ & 0b0011) y.head<2>() = rotation::tilt_from_specific_force<double>(accel);
+  if (mask_ & 0b1100) y.tail<2>() = tilt_rate;
+  Eigen::Matrix4d r = Eigen::Matrix4d::Zero();
+  const Eigen::Matrix<double, 2, 3> j = rotation::tilt_jacobian<double>(theta_bar, s_.gravity);
+  r.topLeftCorner<2, 2>() = s_.accel_noise * s_.accel_noise * (j * j.transpose());
+  const double qs = s_.quasi_static / s_.gravity;
+  r.topLeftCorner<2, 2>().diagonal().array() += qs * qs;
+  r.bottomRightCorner<2, 2>().diagonal().setConstant(s_.tilt_rate_noise * s_.tilt_rate_noise);
+  if (!filter_.update(y, r, mask_)) ++refused_;
+  return true;
+}
+
+}  // namespace fusegraph::ekf
