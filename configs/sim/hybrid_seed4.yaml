@@ -50,6 +50,6 @@ connections:
   - monitor.qri -> out.qri
   - hybrid.gamma_theta -> out.gamma_theta
   - hybrid.gamma_d -> out.gamma_d
-  - hybrid.gamma_f -> out.gamma_f
-  - hybrid.window -> out.window
+  - hybrid.gamma_f_used -> out.gamma_f
+  - hybrid.window_used -> out.window
   - hybrid.nis -> out.nis

@@ -161,6 +161,9 @@ void add_evaluate_command(CLI::App& app, int& status) {
   cmd->add_option("--euler", a->options.columns.euler, "sink input with Euler angles instead");
   cmd->add_option("--qri", a->options.columns.qri, "QRI column (default: 'qri'; '-' none)");
   cmd->add_option("--nis", a->options.columns.nis, "NIS column (default: 'nis'; '-' none)");
+  cmd->add_option("--nis-gate", a->options.columns.nis_gate,
+                  "score NIS only where this column is 1 (default: 'gamma_theta' if present; '-' "
+                  "all samples)");
   cmd->add_option("--nis-dof", a->options.nis_dof, "measurement dimension of the NIS")
       ->check(CLI::Range(1, 100));
   cmd->add_option("--report", a->report, "also write the table to this file (.md or .csv)");

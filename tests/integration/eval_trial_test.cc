@@ -70,6 +70,7 @@ TEST(EvalTrial, ScoresOnlyMovementSamplesWithTruthAndPairsRowsByTime) {
   EXPECT_FALSE(r.has_labels);     // no quasi_static column in the truth
   EXPECT_EQ(r.nis.count(), 999);  // every paired row with a finite NIS
   EXPECT_DOUBLE_EQ(r.nis.mean(), 2.0);
+  EXPECT_EQ(r.nis_gate_column, "");
 }
 
 TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
@@ -78,7 +79,8 @@ TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
     CsvWriter raw(dir.file("walk.csv"), {"t", "gx"});
     CsvWriter truth(dir.file("walk_truth.csv"), {"t", "qw", "qx", "qy", "qz", "quasi_static"});
     CsvWriter est(dir.file("est.csv"),
-                  {"t", "hybrid.euler.roll", "hybrid.euler.pitch", "hybrid.euler.yaw", "qri"});
+                  {"t", "hybrid.euler.roll", "hybrid.euler.pitch", "hybrid.euler.yaw", "qri",
+                   "hybrid.nis", "hybrid.gamma_theta"});
     for (int k = 0; k < 100; ++k) {
       const double t = 0.005 * k;
       raw.write_row(std::vector<double>{t, 0.0});
@@ -88,7 +90,9 @@ TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
       truth.write_row(std::vector<double>{t, q(0), q(1), q(2), q(3), label ? 1.0 : 0.0});
       // Predicts quasi-static for k < 50 and 70 ≤ k < 80: TP 50, FN 10, FP 10, TN 30.
       const bool qri = k < 50 || (k >= 70 && k < 80);
-      est.write_row(std::vector<double>{t, e(0) + 2 * kDeg, e(1), e(2), qri ? 1.0 : 0.0});
+      // NIS 3 where the update was made, 0 (a skipped update) elsewhere: only the 3s count.
+      est.write_row(std::vector<double>{t, e(0) + 2 * kDeg, e(1), e(2), qri ? 1.0 : 0.0,
+                                        qri ? 3.0 : 0.0, qri ? 1.0 : 0.0});
     }
     raw.commit();
     truth.commit();
@@ -103,7 +107,13 @@ TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
   EXPECT_DOUBLE_EQ(r.qri.recall(), 50.0 / 60.0);
   EXPECT_NEAR(r.errors.roll.rms(), 2 * kDeg, 1e-9);
   EXPECT_NEAR(r.errors.roll.max_abs(), 2 * kDeg, 1e-9);
-  EXPECT_EQ(r.nis.count(), 0);
+  EXPECT_EQ(r.nis_gate_column, "hybrid.gamma_theta");
+  EXPECT_EQ(r.nis.count(), 60);
+  EXPECT_DOUBLE_EQ(r.nis.mean(), 3.0);
+  EvaluationOptions ungated;
+  ungated.columns.nis_gate = "-";
+  EXPECT_EQ(evaluate_trial(dir.file("est.csv"), dir.file("walk_truth.csv"), ungated).nis.count(),
+            100);
   const std::string table = format_results({r, r});
   EXPECT_NE(table.find("| walk | 100 |"), std::string::npos) << table;
   EXPECT_NE(table.find("**mean** (2 trials)"), std::string::npos) << table;

@@ -124,10 +124,19 @@ TrialResult evaluate_trial(const std::string& estimate_csv, const std::string& t
                  : options.columns.nis.empty()
                      ? find_scalar(est, "nis", "NIS")
                      : est.header()[static_cast<std::size_t>(est.column(options.columns.nis))];
+  if (!r.nis_column.empty()) {
+    r.nis_gate_column =
+        options.columns.nis_gate == "-" ? ""
+        : options.columns.nis_gate.empty()
+            ? find_scalar(est, "gamma_theta", "NIS gate")
+            : est.header()[static_cast<std::size_t>(est.column(options.columns.nis_gate))];
+  }
   const int qri_at = r.qri_column.empty() ? -1 : static_cast<int>(est_cols.size());
   if (qri_at >= 0) est_cols.push_back(est.column(r.qri_column));
   const int nis_at = r.nis_column.empty() ? -1 : static_cast<int>(est_cols.size());
   if (nis_at >= 0) est_cols.push_back(est.column(r.nis_column));
+  const int gate_at = r.nis_gate_column.empty() ? -1 : static_cast<int>(est_cols.size());
+  if (gate_at >= 0) est_cols.push_back(est.column(r.nis_gate_column));
   est.select(est_cols);
 
   std::vector<int> truth_cols{truth.column("t"), truth.column("qw"), truth.column("qx"),
@@ -153,7 +162,10 @@ TrialResult evaluate_trial(const std::string& estimate_csv, const std::string& t
     if (r.has_labels && std::isfinite(est.value(qri_at)) && std::isfinite(truth.value(label_at))) {
       r.qri.add(est.value(qri_at) > 0.5, truth.value(label_at) > 0.5);
     }
-    if (nis_at >= 0 && std::isfinite(est.value(nis_at))) r.nis.add(est.value(nis_at));
+    if (nis_at >= 0 && std::isfinite(est.value(nis_at)) &&
+        (gate_at < 0 || est.value(gate_at) == 1.0)) {
+      r.nis.add(est.value(nis_at));
+    }
 
     const Eigen::Quaterniond q_true(truth.value(1), truth.value(2), truth.value(3), truth.value(4));
     const bool counted = (movement < 0 || truth.value(5) == 1.0) && q_true.coeffs().allFinite() &&

@@ -5,7 +5,8 @@
 // when there is none, an Euler group `<e>.roll,<e>.pitch,<e>.yaw` (rad, ZYX); optionally a QRI
 // column and an NIS column. Left empty in EstimateColumns, each is found by name: the one group
 // of that shape, a column `qri` or `<port>.qri`, `nis` or `<port>.nis`; several candidates for
-// the orientation is an error that lists them.
+// one role is an error that lists them. NIS is scored only where the update gate (`gamma_theta`)
+// is 1 when the file has that column.
 // Truth file: `t,qw,qx,qy,qz` (sensor→ENU; empty cells = truth missing) and optionally
 // `movement` (BROAD: 1 = counted in the metric; absent = every sample counts) and `quasi_static`
 // (simulator labels for the QRI scores). A BROAD .csv.gz is its own truth file; a simulator raw
@@ -27,6 +28,9 @@ struct EstimateColumns {
   std::string euler;       // group prefix, used when there is no quaternion; empty: find it
   std::string qri;         // column; empty: find it; "-": none
   std::string nis;         // column; empty: find it; "-": none
+  /// NIS only where this column is 1 (the update was made; filters may write NIS = 0 when they
+  /// skip it). Empty: `gamma_theta` or `<port>.gamma_theta` if there is one; "-": every sample.
+  std::string nis_gate;
 };
 
 struct EvaluationOptions {
@@ -39,7 +43,7 @@ struct EvaluationOptions {
 struct TrialResult {
   std::string name;  // recording stem
   std::string estimate_path, truth_path;
-  std::string orientation_columns, qri_column, nis_column;  // what was scored
+  std::string orientation_columns, qri_column, nis_column, nis_gate_column;  // what was scored
   std::int64_t estimate_rows = 0;
   std::int64_t unmatched_rows = 0;    // estimate rows with no truth row at their time
   std::int64_t counted = 0;           // movement = 1 and truth present
