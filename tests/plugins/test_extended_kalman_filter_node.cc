@@ -299,3 +299,35 @@ TEST_F(EkfNodeTest, UnknownModelIsAConfigError) {
 
 }  // namespace
 }  // namespace fusegraph::math_test
+
+namespace fusegraph::math_test {
+namespace {
+
+// configs/ekf.yaml runs as shipped (both models), on generated data put in place of its input.
+TEST_F(EkfNodeTest, ShippedConfigRunsForBothModels) {
+  const std::string config = std::string(FUSEGRAPH_SOURCE_DIR) + "/configs/ekf.yaml";
+  const Truth t = simulate(600, 0.005, Eigen::Vector3d(0.01, 0.0, 0.0));
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t,gx,gy,gz,ax,ay,az\n";
+  for (size_t k = 0; k < t.gyro.size(); ++k) {
+    csv << 0.005 * k << "," << t.gyro[k][0] << "," << t.gyro[k][1] << "," << t.gyro[k][2] << ","
+        << t.accel[k][0] << "," << t.accel[k][1] << "," << t.accel[k][2] << "\n";
+  }
+  const std::string input = file("walk.csv", csv.str());
+  for (const std::string model : {"orientation", "six_state"}) {
+    GraphOptions o;
+    o.registry = &static_registry();
+    o.scan_plugins = false;
+    o.overrides = {"imu.path=" + input, "out.path=" + path("ekf.csv"), "ekf.model=" + model};
+    Graph g = Graph::from_file(config, o);
+    g.run();
+    const Table out = read_csv(path("ekf.csv"));
+    ASSERT_EQ(out.rows(), t.gyro.size());
+    EXPECT_NEAR(rotation::wrap_angle(out.at("euler.roll").back() - t.euler.back()[0]), 0, 0.02);
+    EXPECT_NEAR(out.at("euler.pitch").back() - t.euler.back()[1], 0, 0.02);
+  }
+}
+
+}  // namespace
+}  // namespace fusegraph::math_test
