@@ -26,9 +26,10 @@ void GravityMonitor::reset() {
   lockouts_ = 0;
 }
 
-void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm) {
+void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm, double sigma_gyro) {
   if (std::isfinite(gravity) && gravity > 0.0) g_hat_ = gravity;
   if (std::isfinite(sigma_norm) && sigma_norm > 0.0) config_.sigma_norm = sigma_norm;
+  if (std::isfinite(sigma_gyro) && sigma_gyro > 0.0) config_.sigma_gyro = sigma_gyro;
   out_.g_hat = g_hat_;
 }
 

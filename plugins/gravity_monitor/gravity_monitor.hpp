@@ -72,8 +72,9 @@ class GravityMonitor {
   /// One sample. `gyro` may be null (no gyro connected: gyro gate and vector test off).
   const GravityMonitorOutput& step(const Eigen::Vector3d& accel, const Eigen::Vector3d* gyro);
 
-  /// Sets ĝ and σ_‖a‖ from a rest period (§13.1): mean and per-axis variance of the accelerometer.
-  void set_rest_statistics(double gravity, double sigma_norm);
+  /// Sets ĝ, σ_‖a‖ and (if > 0) σ_ω from a rest period (§13.1): accelerometer mean norm and
+  /// per-axis noise, gyro per-axis noise. Non-finite or non-positive values are ignored.
+  void set_rest_statistics(double gravity, double sigma_norm, double sigma_gyro = 0.0);
 
   const GravityMonitorConfig& config() const { return config_; }
   const GravityMonitorOutput& output() const { return out_; }

@@ -65,9 +65,10 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
     }
   }
   init_rest_ = static_cast<int>(std::lround(
-      p.number("init_from_rest_s", 0.0,
-               "estimate ĝ and sigma_accel from this much start-up rest (0 = off, §13.1)",
-               Check::nonnegative(), "s") *
+      p.number(
+          "init_from_rest_s", 0.0,
+          "estimate ĝ, sigma_accel (and sigma_gyro) from this much start-up rest (0 = off, §13.1)",
+          Check::nonnegative(), "s") *
       rate));
   config_ = c;
   ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
@@ -85,6 +86,7 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
 void GravityMonitorNode::start() {
   monitor_.configure(config_);
   rest_.clear();
+  rest_gyro_.clear();
   initializing_ = init_rest_ > 0;
   samples_ = qri_samples_ = gamma_f_zero_ = missing_ = 0;
 }
@@ -102,8 +104,10 @@ void GravityMonitorNode::step(const Tick& tick) {
   const double t = accel_in_.valid() ? accel_in_.stamp() : tick.time;
   if (initializing_) {  // start-up rest (§13.1): QRI = 0 until the statistics are in
     rest_.add(accel);
+    if (have_gyro) rest_gyro_.add(gyro);
     if (rest_.count() >= init_rest_) {
-      monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()));
+      monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()),
+                                   std::sqrt(rest_gyro_.variance().mean()));
       initializing_ = false;
     }
     qri_out_.set(0.0, t);

@@ -33,7 +33,7 @@ class GravityMonitorNode final : public Node {
   GravityMonitorConfig config_;
   GravityMonitor monitor_;
   int init_rest_ = 0;  // samples
-  RestStatistics<3> rest_;
+  RestStatistics<3> rest_, rest_gyro_;
   bool initializing_ = false;
   std::int64_t samples_ = 0, qri_samples_ = 0, gamma_f_zero_ = 0, missing_ = 0;
   InputPort<3> accel_in_, gyro_in_;

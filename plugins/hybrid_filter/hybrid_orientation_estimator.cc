@@ -69,6 +69,14 @@ void HybridOrientationEstimator::finish_rest_initialisation() {
                             5.0 * std::sqrt(config_.angle.sigma_accel(0, 0)) / g);
   }
   angle_.configure(config_.angle);
+  // The rest period also measured the gyro bias: P_d,0 = its variance σ_ω²/N plus (1e-3 rad/s)²
+  // for what the rest cannot see (never above the configured P_d,0). A large P_d,0 on the
+  // body-bias state leaks its unobservable (vertical) component into roll/pitch (§13.4).
+  const double bias_var = gyro_var.maxCoeff() / std::max<std::int64_t>(1, rest_gyro_.count());
+  if (config_.mode == HybridMode::kHybrid && std::isfinite(bias_var)) {
+    config_.drift.p0 = std::min(config_.drift.p0, bias_var + 1e-6);
+    drift_.configure(config_.drift);
+  }
   const Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(rest_accel_.mean());
   const Eigen::Vector3d bias =
       config_.mode == HybridMode::kHybrid ? rest_gyro_.mean() : Eigen::Vector3d::Zero();

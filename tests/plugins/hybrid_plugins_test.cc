@@ -351,7 +351,7 @@ TEST_F(HybridPlugins, ShippedConfigsRun) {
   test::GaitScenario s;
   s.duration = 10.0;
   const std::string log = write_log(test::generate_gait(s));
-  for (const char* config : {"hybrid.yaml", "standard_kf.yaml"}) {
+  for (const char* config : {"hybrid.yaml", "standard_kf.yaml", "hybrid_robust.yaml"}) {
     const std::string file = std::string(FUSEGRAPH_SOURCE_DIR) + "/configs/" + config;
     ASSERT_TRUE(fs::exists(file)) << file;
     const std::string out = path(std::string("out_") + config + ".csv");

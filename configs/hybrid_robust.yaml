@@ -1,0 +1,43 @@
+# The hybrid filter with the real-data lessons of ALGORITHM §13 (not seed-faithful; compare with
+# configs/hybrid.yaml, which is): noise levels, gyro bias, tilt and FOAW band from the first
+# second at rest (§13.1), exact attitude propagation (§13.2), gyro gate and vector test against
+# false quasi-static accepts (§13.3), body-frame gyro-bias drift filter (§13.4), no forgetting
+# (§13.5: the seed's forgetting hurt on every real trial). Needs a log that starts at rest.
+# On the 15 BROAD trials (6D, mean inclination RMSE, one parameter set, rate 285.714 Hz):
+# this config 3.3°, configs/hybrid.yaml 10.6°, configs/standard_kf.yaml 8.9° (see the report
+# of issue 3). Set `rate` of monitor, window and hybrid to your sample rate.
+nodes:
+  imu:
+    type: csv_source
+    params:
+      path: ../examples/data/walk.csv
+      outputs:
+        gyro:  {type: vector3, columns: [gx, gy, gz]}
+        accel: {type: vector3, columns: [ax, ay, az]}
+  monitor:
+    type: gravity_monitor
+    params: {rate: 200, init_from_rest_s: 1.0, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+             gyro_gate: 1.5, vector_test: true}
+  hybrid:
+    type: hybrid_filter
+    params: {rate: 200, init_from_rest_s: 1.0, propagation: exact, drift_state: body_bias,
+             forgetting: none, N: 100, fit: best}
+  out:
+    type: csv_sink
+    params:
+      path: ../out/hybrid_robust.csv
+      inputs: [euler, quaternion, gyro_bias, qri, gamma_theta, gamma_d, nis]
+connections:
+  - imu.accel -> monitor.accel
+  - imu.gyro -> monitor.gyro
+  - imu.gyro -> hybrid.gyro
+  - imu.accel -> hybrid.accel
+  - monitor.qri -> hybrid.qri
+  - monitor.gamma_f -> hybrid.gamma_f
+  - hybrid.euler -> out.euler
+  - hybrid.quaternion -> out.quaternion
+  - hybrid.gyro_bias -> out.gyro_bias
+  - monitor.qri -> out.qri
+  - hybrid.gamma_theta -> out.gamma_theta
+  - hybrid.gamma_d -> out.gamma_d
+  - hybrid.nis -> out.nis
