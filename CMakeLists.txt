@@ -40,6 +40,7 @@ if(FUSEGRAPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+set(FUSEGRAPH_IN_TREE ON)
 include(cmake/FusegraphPlugin.cmake)
 
 add_subdirectory(framework)

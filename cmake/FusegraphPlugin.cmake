@@ -6,13 +6,9 @@
 # and, from the installed package, by third-party plugins.
 function(fusegraph_add_plugin name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
-  if(TARGET fusegraph::framework)
-    set(_fw fusegraph::framework)
-    set(_entry fusegraph::plugin_entry)
-  else()
-    set(_fw framework)
-    set(_entry plugin_entry)
-  endif()
+  # In the fusegraph tree the targets are local; from the installed package they are imported.
+  set(_fw fusegraph::framework)
+  set(_entry fusegraph::plugin_entry)
   add_library(${name}_objects OBJECT ${ARG_SOURCES})
   target_link_libraries(${name}_objects PUBLIC ${_fw} ${ARG_LIBRARIES})
   set_target_properties(${name}_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
@@ -23,7 +19,7 @@ function(fusegraph_add_plugin name)
   add_library(fusegraph_${name} MODULE $<TARGET_OBJECTS:${name}_objects>)
   target_link_libraries(fusegraph_${name} PRIVATE ${_fw} ${_entry} ${ARG_LIBRARIES})
   set_target_properties(fusegraph_${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
-  if(DEFINED FUSEGRAPH_PLUGIN_SUBDIR AND NOT TARGET fusegraph::framework)
+  if(FUSEGRAPH_IN_TREE)
     set_target_properties(fusegraph_${name} PROPERTIES
       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FUSEGRAPH_PLUGIN_SUBDIR})
     install(TARGETS fusegraph_${name} LIBRARY DESTINATION ${FUSEGRAPH_PLUGIN_SUBDIR})

@@ -48,6 +48,11 @@ std::string number_text(double v) {
   return buf;
 }
 
+// "scope.key", or "key" when there is no scope.
+std::string qualified(const std::string& scope, std::string_view key) {
+  return scope.empty() ? std::string(key) : scope + "." + std::string(key);
+}
+
 bool parse_double(const std::string& s, double* out) {
   if (s == ".inf" || s == "inf" || s == "+.inf") {
     *out = INFINITY;
@@ -365,7 +370,7 @@ Eigen::MatrixXd Params::matrix(std::string_view key, std::string_view descriptio
       m.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols));
       for (size_t i = 0; i < rows.size(); ++i) {
         if (rows[i]->kind != ConfigNode::Kind::kSequence || rows[i]->items.size() != cols) {
-          throw ConfigError(rows[i]->where, state_->scope + "." + std::string(key),
+          throw ConfigError(rows[i]->where, qualified(state_->scope, key),
                             "row " + std::to_string(i + 1) + " does not have " +
                                 std::to_string(cols) + " entries");
         }
@@ -451,7 +456,7 @@ void Params::check_all_used() const {
           }
         }
         throw ConfigError(
-            v->where, state_->scope + "." + k,
+            v->where, qualified(state_->scope, k),
             "unknown parameter" + (known.empty() ? std::string(" (this node takes none)")
                                                  : " (known: " + known + ")"));
       }

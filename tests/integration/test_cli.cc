@@ -1,0 +1,143 @@
+// The `fusegraph` command line: exit codes, one-line errors naming file and line, --set,
+// plugins listing, graph --dot, and atomic output after a failed run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("fusegraph_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+  }
+  Result run(const std::string& args) {
+    const std::string cmd = std::string(FUSEGRAPH_CLI) + " " + args + " > " +
+                            (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const int raw = std::system(cmd.c_str());
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(dir_ / "stdout");
+    r.err = slurp(dir_ / "stderr");
+    return r;
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kPipeline = R"(nodes:
+  imu:
+    type: csv_source
+    params:
+      path: in.csv
+      outputs:
+        x: {type: scalar, columns: [x]}
+  g: {type: gain, params: {type: scalar, k: 2}}
+  out: {type: csv_sink, params: {path: out.csv, inputs: [y]}}
+connections:
+  - imu.x -> g.in
+  - g.out -> out.y
+)";
+
+TEST_F(Cli, RunWritesOutputAndSetOverridesAParameter) {
+  write("in.csv", "t,x\n0,1\n0.1,2\n0.2,\n0.3,4\n");
+  write("p.yaml", kPipeline);
+  Result r = run("run " + (dir_ / "p.yaml").string() + " --set g.k=[-3]");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("4 samples"), std::string::npos) << r.out;
+  // y = -3 x; the empty cell stays empty (missing, not zero).
+  EXPECT_EQ(slurp(dir_ / "out.csv"), "t,y\n0,-3\n0.1,-6\n0.2,\n0.3,-12\n");
+  EXPECT_TRUE(r.err.empty()) << r.err;  // not a terminal: no progress output
+}
+
+TEST_F(Cli, ConfigErrorIsOneLineWithFileAndLineAndNonZeroExit) {
+  write("in.csv", "t,x\n0,1\n");
+  std::string bad = kPipeline;
+  bad.replace(bad.find("k: 2"), 4, "k: two");
+  write("p.yaml", bad);
+  Result r = run("run " + (dir_ / "p.yaml").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("p.yaml:8:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nodes.g.params.k"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, FailedRunLeavesNoOutputFile) {
+  write("in.csv", "t,x\n0,1\n0.1,oops\n0.2,3\n");
+  write("p.yaml", kPipeline);
+  Result r = run("run " + (dir_ / "p.yaml").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("in.csv:3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out.csv"));
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find("out.csv"), std::string::npos) << e.path();
+  }
+}
+
+TEST_F(Cli, MissingConfigFile) {
+  Result r = run("run " + (dir_ / "nope.yaml").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("nope.yaml: cannot read file"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, PluginsListsTypesAndDescribesOne) {
+  Result all = run("plugins");
+  ASSERT_EQ(all.status, 0) << all.err;
+  for (const char* t : {"csv_source", "csv_sink", "gain", "sum", "delay"}) {
+    EXPECT_NE(all.out.find(t), std::string::npos) << t;
+  }
+  Result one = run("plugins gain");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_NE(one.out.find("k"), std::string::npos);
+  EXPECT_NE(one.out.find("default [1]"), std::string::npos) << one.out;
+  Result unknown = run("plugins no_such_type");
+  EXPECT_NE(unknown.status, 0);
+  EXPECT_NE(unknown.err.find("unknown node type 'no_such_type'"), std::string::npos);
+}
+
+TEST_F(Cli, GraphPrintsTextAndDot) {
+  write("p.yaml", kPipeline);
+  Result text = run("graph " + (dir_ / "p.yaml").string());
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("imu.x -> g.in"), std::string::npos) << text.out;
+  Result dot = run("graph --dot " + (dir_ / "p.yaml").string());
+  ASSERT_EQ(dot.status, 0) << dot.err;
+  EXPECT_EQ(dot.out.rfind("digraph fusegraph {", 0), 0u) << dot.out;
+  EXPECT_NE(dot.out.find("\"g\" -> \"out\""), std::string::npos) << dot.out;
+}
+
+TEST_F(Cli, UsageErrorsExitNonZero) {
+  EXPECT_NE(run("").status, 0);
+  EXPECT_NE(run("run").status, 0);
+  EXPECT_NE(run("frobnicate").status, 0);
+}
+
+}  // namespace
