@@ -1,6 +1,8 @@
 // ns per sample of the hybrid-filter blocks (ALGORITHM §5) and of the seed's hybrid pipeline
 // through the graph, one core, data in memory (DESIGN "Performance": pipeline ≤ 300 ns with the
 // default adaptive-window cap, ≤ 100 ns without it). Also FOAW O(N) vs the O(N²) pseudo-code.
+// Graph variants: 0 source only, 1 seed pipeline (monitor + window N = 100 + hybrid), 2 without
+// the window, 3 standard KF, 4/5/6 gravity_monitor / adaptive_window / imu_model alone.
 // Data: the synthetic gait of tests/plugins/hybrid_sim.hpp (quasi-static 40 % of each cycle).
 #include <benchmark/benchmark.h>
 
@@ -34,6 +36,7 @@ class MemoryImuSource final : public Source {
     limit_ = p.integer("samples", 1000000, "samples to deliver", Check::at_least(1));
     ports.output("gyro", types::kVector3, gyro_, "rad/s");
     ports.output("accel", types::kVector3, accel_, "m/s²");
+    ports.output("raw", types::vector(6), raw_, "accel then gyro (imu_model input)");
   }
   void start() override { k_ = 0; }
   bool advance(double* time) override {
@@ -42,6 +45,9 @@ class MemoryImuSource final : public Source {
     *time = 0.005 * k_;
     gyro_.set(d.gyro, *time);
     accel_.set(d.accel, *time);
+    raw_.value().head<3>() = d.accel;
+    raw_.value().tail<3>() = d.gyro;
+    raw_.mark(*time);
     ++k_;
     return true;
   }
@@ -50,6 +56,7 @@ class MemoryImuSource final : public Source {
  private:
   long limit_ = 0, k_ = 0;
   OutputPort<3> gyro_, accel_;
+  OutputPort<6> raw_;
 };
 FUSEGRAPH_REGISTER_NODE(MemoryImuSource, "bench_memory_imu", "in-memory gait replay (bench)");
 
@@ -173,6 +180,17 @@ connections:
   - monitor.gamma_f -> hybrid.gamma_f
 )";
       break;
+    case 4:  // each node alone (subtract variant 0 for the node's own cost)
+      y += "  monitor: {type: gravity_monitor}\nconnections:\n  - imu.accel -> monitor.accel\n"
+           "  - imu.gyro -> monitor.gyro\n";
+      break;
+    case 5:
+      y += "  window: {type: adaptive_window, params: {N: 100}}\nconnections:\n"
+           "  - imu.accel -> window.accel\n";
+      break;
+    case 6:
+      y += "  model: {type: imu_model}\nconnections:\n  - imu.raw -> model.raw\n";
+      break;
     case 3:  // the standard KF
       y += R"(  kf: {type: hybrid_filter, params: {mode: standard}}
 connections:
@@ -212,6 +230,9 @@ BENCHMARK(BM_GraphPipeline)
     ->Arg(1)
     ->Arg(2)
     ->Arg(3)
+    ->Arg(4)
+    ->Arg(5)
+    ->Arg(6)
     ->ArgName("variant")
     ->Unit(benchmark::kMillisecond);
 
