@@ -121,6 +121,29 @@ TEST(SimErrors, BiasRandomWalkVarianceGrowsLinearlyWithTime) {
   }
 }
 
+TEST(SimErrors, GaussMarkovBiasHasItsStationaryVarianceAndCorrelationTime) {
+  // One long run: b_gm is stationary with var σ² and autocorrelation e^(−lag/τ) (ALGORITHM §2.4).
+  const double sigma = 0.01, tau = 2.0, rate = 50.0;
+  Scenario s = testing::noiseless_walk(4000.0);
+  s.errors.sample_rate = rate;
+  s.errors.gyro_markov_std = sigma;
+  s.errors.gyro_markov_tau = tau;
+  const std::unique_ptr<Trajectory> traj = make_trajectory(s);
+  ImuSynthesizer imu(*traj, s.errors, ChannelModel::triad(), 5);
+  std::vector<Eigen::Vector3d> b;
+  ImuSample x;
+  while (imu.next(x)) b.push_back(x.gyro_bias);  // b₀ = 0: b is the Gauss–Markov part only
+  const std::size_t lag = static_cast<std::size_t>(tau * rate);  // one correlation time
+  double var = 0.0, cov = 0.0;
+  for (std::size_t k = 0; k + lag < b.size(); ++k) {
+    var += b[k].squaredNorm();
+    cov += b[k].dot(b[k + lag]);
+  }
+  // 3 axes × 4000 s / (2τ) ≈ 3000 independent stretches: a few % statistical error.
+  EXPECT_NEAR(var / (3.0 * (b.size() - lag)) / (sigma * sigma), 1.0, 0.1);
+  EXPECT_NEAR(cov / var, std::exp(-1.0), 0.05);
+}
+
 TEST(SimErrors, BiasJumpsOccurOnlyInDynamicPhasesAtTheConfiguredRate) {
   Scenario s = testing::noiseless_walk(400.0);
   s.errors.sample_rate = 100.0;

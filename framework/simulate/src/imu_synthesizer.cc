@@ -65,9 +65,13 @@ ImuSynthesizer::ImuSynthesizer(const Trajectory& trajectory, const ImuErrorConfi
       channels_(channels),
       noise_rng_(make_stream(seed, 1)),
       walk_rng_(make_stream(seed, 2)),
-      jump_rng_(make_stream(seed, 3)) {
+      jump_rng_(make_stream(seed, 3)),
+      markov_rng_(make_stream(seed, 4)) {
   if (!(errors.sample_rate > 0.0)) throw std::invalid_argument("sample_rate must be > 0");
   count_ = std::llround(trajectory.duration() * errors.sample_rate);
+  if (!(errors.gyro_markov_tau > 0.0)) throw std::invalid_argument("gyro_markov_tau must be > 0");
+  for (int i = 0; i < 3; ++i)
+    bias_markov_(i) = errors.gyro_markov_std * markov_normal_(markov_rng_);
   for (const ChannelSet* c : {&channels.gyro, &channels.accel}) {
     if (c->size() == 0 || c->gain.size() != c->size() || c->offset.size() != c->size() ||
         c->thermal.size() != c->size() || static_cast<int>(c->axis.size()) != c->size()) {
@@ -101,7 +105,7 @@ bool ImuSynthesizer::next(ImuSample& out) {
     for (int i = 0; i < 3; ++i) bias_jumps_(i) += errors_.bias_jump_std * jump_normal_(jump_rng_);
   }
   const double reference = channels_.reference_temperature;
-  out.gyro_bias = errors_.gyro_bias_initial + bias_walk_ + bias_jumps_ +
+  out.gyro_bias = errors_.gyro_bias_initial + bias_walk_ + bias_markov_ + bias_jumps_ +
                   errors_.gyro_bias_thermal * (out.temperature - reference);
 
   // §8.1: noise std × (1 + ρ) in dynamic phases.
@@ -125,6 +129,11 @@ bool ImuSynthesizer::next(ImuSample& out) {
   // Bias random walk to the next sample: b_rw(t + T_m) = b_rw(t) + σ_rw·√T_m·n.
   const double step = errors_.gyro_bias_random_walk * std::sqrt(dt);
   for (int i = 0; i < 3; ++i) bias_walk_(i) += step * walk_normal_(walk_rng_);
+  const double phi = std::exp(-dt / errors_.gyro_markov_tau);
+  const double drive = errors_.gyro_markov_std * std::sqrt(1.0 - phi * phi);
+  for (int i = 0; i < 3; ++i) {
+    bias_markov_(i) = phi * bias_markov_(i) + drive * markov_normal_(markov_rng_);
+  }
   ++k_;
   return true;
 }

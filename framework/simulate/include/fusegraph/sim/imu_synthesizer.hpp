@@ -3,8 +3,11 @@
 //
 // Per sample k (t_k = k / f_s):
 //   f_b     = Rᵀ·(a_world + [0, 0, g])                            true specific force
-//   b(t)    = b₀ + b_rw(t) + c_T·(T − T_ref) + Σ jumps             true gyro bias (body, rad/s)
+//   b(t)    = b₀ + b_rw(t) + b_gm(t) + c_T·(T − T_ref) + Σ jumps    true gyro bias (body, rad/s)
 //             b_rw: random walk, b_rw(t_{k+1}) = b_rw(t_k) + σ_rw·√T_m·n_k
+//             b_gm: first-order Gauss–Markov (the coloured error of §2.4 / §6.1, the 6-state
+//             model's η), b_gm(t_{k+1}) = φ·b_gm(t_k) + σ_gm·√(1 − φ²)·n_k, φ = e^(−T_m/τ),
+//             started from its stationary distribution N(0, σ_gm²)
 //             jumps: Poisson events (rate per second of *dynamic* motion), N(0, σ_j² I) each:
 //             the non-stationary perturbation Δ of §6.4
 //   c_j     = (M·x)_j + σ·(1 + ρ·d_k)·n_j                         channel j in SI units
@@ -62,8 +65,10 @@ struct ImuErrorConfig {
   Eigen::Vector3d gyro_bias_initial = Eigen::Vector3d(0.02, -0.015, 0.01);   // rad/s
   double gyro_bias_random_walk = 1e-4;                                       // rad/s/√s
   Eigen::Vector3d gyro_bias_thermal = Eigen::Vector3d(2e-4, -1e-4, 1.5e-4);  // rad/s/°C
-  double bias_jump_rate = 0.0;  // 1/s of dynamic motion
-  double bias_jump_std = 0.01;  // rad/s per axis
+  double gyro_markov_std = 0.0;    // rad/s, stationary std σ_gm of b_gm (0: off)
+  double gyro_markov_tau = 100.0;  // s, correlation time τ of b_gm
+  double bias_jump_rate = 0.0;     // 1/s of dynamic motion
+  double bias_jump_std = 0.01;     // rad/s per axis
 };
 
 /// Everything known about one sample: truth and measurement.
@@ -96,10 +101,11 @@ class ImuSynthesizer {
   std::int64_t k_ = 0;
   Eigen::Vector3d bias_walk_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_jumps_ = Eigen::Vector3d::Zero();
-  std::mt19937_64 noise_rng_, walk_rng_, jump_rng_;
+  Eigen::Vector3d bias_markov_ = Eigen::Vector3d::Zero();
+  std::mt19937_64 noise_rng_, walk_rng_, jump_rng_, markov_rng_;
   // One distribution per stream: std::normal_distribution caches a second variate.
   std::normal_distribution<double> noise_normal_{0.0, 1.0}, walk_normal_{0.0, 1.0},
-      jump_normal_{0.0, 1.0};
+      jump_normal_{0.0, 1.0}, markov_normal_{0.0, 1.0};
   std::uniform_real_distribution<double> jump_uniform_{0.0, 1.0};
 };
 

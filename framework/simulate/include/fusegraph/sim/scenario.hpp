@@ -20,7 +20,8 @@
 //                                                            # calibration_session only
 //   temperature: {start: 25, ramp: 0, time_constant: 0, reference: 25}   # ramp: °C over the run
 //   gyro: {noise_std: 1.75e-3, bias_initial: [0.02, -0.015, 0.01], bias_random_walk: 1e-4,
-//          bias_thermal: [2e-4, -1e-4, 1.5e-4], bias_jump_rate: 0, bias_jump_std: 0.01}
+//          bias_thermal: [2e-4, -1e-4, 1.5e-4], markov_std: 0, markov_tau: 100,
+//          bias_jump_rate: 0, bias_jump_std: 0.01}
 //   accel: {noise_std: 0.0147}
 //   nonstationary_gain: 1.0      # ρ: noise std × (1 + ρ) in dynamic phases
 //   channels:                    # seed4 only: the true k (V per SI unit), α (V), β (V/°C)
