@@ -151,6 +151,10 @@ TEST(SimFiles, ScenarioTypoIsAnErrorWithFileLineAndKey) {
   EXPECT_THROW(load_scenario(path), ConfigError);
   std::ofstream(path) << "scenario: walking\nmotion: {quasi_static_fraction: 1.5}\n";
   EXPECT_THROW(load_scenario(path), ConfigError);
+  std::ofstream(path) << "scenario: walking\ngyro: {markov_std: 0.01, markov_tau: 0}\n";
+  EXPECT_THROW(load_scenario(path), ConfigError);  // τ must be > 0
+  std::ofstream(path) << "scenario: walking\ngyro: {markov_std: 0.01, markov_tau: 50}\n";
+  EXPECT_EQ(load_scenario(path).errors.gyro_markov_tau, 50.0);
   std::ofstream(path) << "scenario: walking\nchannels: {gyroscope: {gain: [1, 2]}}\n";
   EXPECT_THROW(load_scenario(path), ConfigError);
 }

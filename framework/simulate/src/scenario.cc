@@ -153,6 +153,12 @@ Scenario parse_scenario(const Params& p) {
                                         "bias random walk σ_rw", Check::nonnegative(), "rad/s/√s");
   e.gyro_bias_thermal = sized(gyro, "bias_thermal", e.gyro_bias_thermal,
                               "uncalibrated thermal bias drift", "rad/s/°C");
+  e.gyro_markov_std = gyro.number("markov_std", e.gyro_markov_std,
+                                  "stationary std of the Gauss–Markov bias component",
+                                  Check::nonnegative(), "rad/s");
+  e.gyro_markov_tau =
+      gyro.number("markov_tau", e.gyro_markov_tau,
+                  "correlation time of the Gauss–Markov bias component", Check::positive(), "s");
   e.bias_jump_rate =
       gyro.number("bias_jump_rate", e.bias_jump_rate, "bias jumps per second of dynamic motion",
                   Check::nonnegative(), "1/s");
