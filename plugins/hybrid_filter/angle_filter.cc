@@ -137,7 +137,11 @@ bool AngleFilter::update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double
 void AngleFilter::skip() {
   updated_ = false;
   nis_ = 0.0;
-  finish_step();
+  if (config_.propagation == Propagation::kExact) {
+    trig_ = trig_pred_;  // q is the prediction, whose sin/cos predict() already has
+  } else {
+    finish_step();
+  }
 }
 
 }  // namespace fusegraph::hybrid
