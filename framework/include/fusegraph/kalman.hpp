@@ -194,6 +194,39 @@ class KalmanWorkspace {
     active_rows_ = 0;
     if (na == 0) return true;
     if (na == M) return update_with_innovation(x, p, h, r);
+    if constexpr (M > 1) {
+      return update_subset(x, p, h, r, idx, na);
+    } else {
+      return false;  // unreachable: with one row the mask is empty or full
+    }
+  }
+
+  /// The measurement is missing or switched off: x = x⁻, P = P⁻ (nothing to do to them).
+  void skip() {
+    active_rows_ = 0;
+    nis_ = 0.0;
+    ok_ = true;
+  }
+
+  /// The innovation of the last update (writable: the EKF stores y − h(x⁻) here first).
+  MeasVector& innovation() { return innovation_; }
+  const MeasVector& innovation() const { return innovation_; }
+  /// S = H P⁻ Hᵀ + R of the last update.
+  const MeasMatrix& S() const { return s_; }
+  /// The gain of the last full update.
+  const Gain& gain() const { return gain_; }
+  /// eᵀ S⁻¹ e over the rows used (0 when skipped).
+  double nis() const { return nis_; }
+  /// Rows used by the last update (0: skipped or refused).
+  int active_rows() const { return active_rows_; }
+  /// False when the last update was refused (S not SPD, non-finite numbers).
+  bool ok() const { return ok_; }
+
+ private:
+  // update_rows with 0 < na < M rows (indices idx[0..na)), through bounded-size temporaries.
+  template <typename DH, typename DR>
+  bool update_subset(StateVector& x, StateMatrix& p, const Eigen::MatrixBase<DH>& h,
+                     const Eigen::MatrixBase<DR>& r, const int* idx, int na) {
     using SubVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, M, 1>;
     using SubMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, M, M>;
     using SubH = Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor, M, N>;
@@ -234,28 +267,6 @@ class KalmanWorkspace {
     return true;
   }
 
-  /// The measurement is missing or switched off: x = x⁻, P = P⁻ (nothing to do to them).
-  void skip() {
-    active_rows_ = 0;
-    nis_ = 0.0;
-    ok_ = true;
-  }
-
-  /// The innovation of the last update (writable: the EKF stores y − h(x⁻) here first).
-  MeasVector& innovation() { return innovation_; }
-  const MeasVector& innovation() const { return innovation_; }
-  /// S = H P⁻ Hᵀ + R of the last update.
-  const MeasMatrix& S() const { return s_; }
-  /// The gain of the last full update.
-  const Gain& gain() const { return gain_; }
-  /// eᵀ S⁻¹ e over the rows used (0 when skipped).
-  double nis() const { return nis_; }
-  /// Rows used by the last update (0: skipped or refused).
-  int active_rows() const { return active_rows_; }
-  /// False when the last update was refused (S not SPD, non-finite numbers).
-  bool ok() const { return ok_; }
-
- private:
   int n_, m_;
   StateMatrix tmp_nn_, imkh_;
   StateVector tmp_n_;
