@@ -1,5 +1,6 @@
 #include "kalman_filter_node.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -46,9 +47,8 @@ void KalmanFilterNode::configure(const Params& p, Ports& ports) {
     const Eigen::MatrixXd b =
         p.matrix("B", "continuous: input matrix B (n×p); given → input port u",
                  {.rows = static_cast<int>(n)}, Eigen::MatrixXd::Zero(n, 0));
-    sample_time = describing ? 0.01
-                             : p.required_number("sample_time", "continuous: sample time T",
-                                                 Check::positive(), "s");
+    sample_time =
+        p.required_number("sample_time", "continuous: sample time T", Check::positive(), "s");
     const Eigen::MatrixXd c =
         p.matrix("C", "continuous: output matrix C (m×n)", {.cols = static_cast<int>(n)});
     if (continuous && !describing) {
@@ -115,15 +115,16 @@ void KalmanFilterNode::configure(const Params& p, Ports& ports) {
              "previous: x[k|k-1] = Φx + Γu[k-1] (input of the previous row); current: Γu[k]",
              {"previous", "current"});
   previous_input_ = timing == "previous";
-  if (describing) return;
+  if (describing) has_input_ = true;  // list the optional input too
 
   x_.resize(n);
   p_.resize(n, n);
-  u_prev_ = Eigen::VectorXd::Zero(np);
-  u_now_ = Eigen::VectorXd::Zero(np);
+  u_prev_ = Eigen::VectorXd::Zero(std::max(np, 1));
+  u_now_ = Eigen::VectorXd::Zero(std::max(np, 1));
   y_corr_.resize(m);
   ws_ = kalman::KalmanWorkspace<Eigen::Dynamic, Eigen::Dynamic>(n, m);
-  if (has_input_) ports.input("u", types::vector(np), u_in_, "input u[k]");
+  if (has_input_)
+    ports.input("u", types::vector(std::max(np, 1)), u_in_, "input u[k] (with Gamma or B)");
   ports.input("y", types::vector(m), y_in_, "measurement y[k]; invalid → predict only");
   ports.output("state", types::vector(n), state_out_, "x[k|k]");
   ports.output("covariance", types::covariance(n), cov_out_, "P[k|k]");
