@@ -10,3 +10,14 @@ add_library(evaluate_cli STATIC cli_evaluate.cc)
 target_link_libraries(evaluate_cli PUBLIC evaluate CLI11::CLI11)
 target_include_directories(evaluate_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli)
 target_compile_options(evaluate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
+
+# `fusegraph compare`: N pipelines × M recordings on a thread pool, one results table
+# (Markdown/CSV/JSON), figures through scripts/plot_results.py (installed beside the data).
+find_package(Threads REQUIRED)
+add_library(compare_cli STATIC cli_compare.cc compare_report.cc)
+target_link_libraries(compare_cli PUBLIC evaluate CLI11::CLI11 Threads::Threads)
+target_include_directories(compare_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli)
+target_compile_definitions(compare_cli PRIVATE FUSEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(compare_cli PRIVATE ${FUSEGRAPH_WARNINGS})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_results.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/fusegraph/scripts)

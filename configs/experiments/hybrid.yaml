@@ -1,0 +1,48 @@
+# Experiments (scripts/experiments): configs/sim/hybrid_triad.yaml with S and P_theta written (C2, C5).
+nodes:
+  imu:
+    type: csv_source
+    params:
+      path: ../../out/experiments/walk.csv
+      outputs:
+        gyro: {type: vector3, columns: [gx, gy, gz]}
+        accel: {type: vector3, columns: [ax, ay, az]}
+  monitor:
+    type: gravity_monitor
+    params: {rate: 200, sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+             gyro_gate: 1.5}
+  window:
+    type: adaptive_window
+    params: {rate: 200, fit: best, d: 0.0075, N: 100, n_min: 25, omega_max: 1.0}
+  hybrid:
+    type: hybrid_filter
+    params: {rate: 200, sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
+             propagation: exact, drift_state: euler_rate, forgetting: seed, sigma_f: 0.05}
+  out:
+    type: csv_sink
+    params:
+      path: ../../out/experiments/hybrid.csv
+      inputs: [euler, quaternion, drift, qri, gamma_theta, gamma_d, gamma_f, window, nis, S, P_theta]
+connections:
+  - imu.accel -> monitor.accel
+  - imu.gyro -> monitor.gyro
+  - imu.accel -> window.accel
+  - monitor.qri -> window.qri
+  - imu.gyro -> hybrid.gyro
+  - imu.accel -> hybrid.accel
+  - monitor.qri -> hybrid.qri
+  - monitor.gamma_f -> hybrid.gamma_f
+  - window.gamma_aew -> hybrid.gamma_aew
+  - window.window -> hybrid.window
+  - window.rate -> hybrid.rate
+  - hybrid.euler -> out.euler
+  - hybrid.quaternion -> out.quaternion
+  - hybrid.drift -> out.drift
+  - monitor.qri -> out.qri
+  - hybrid.gamma_theta -> out.gamma_theta
+  - hybrid.gamma_d -> out.gamma_d
+  - hybrid.gamma_f_used -> out.gamma_f
+  - hybrid.window_used -> out.window
+  - hybrid.nis -> out.nis
+  - hybrid.S -> out.S
+  - hybrid.P_theta -> out.P_theta
