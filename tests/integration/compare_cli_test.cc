@@ -1,0 +1,230 @@
+// `fusegraph compare` (issue 5) through the built CLI: two short simulated recordings, two
+// shipped pipelines and one broken one, two jobs. Checks that
+//  - the broken pipeline is reported on both recordings and the good runs still finish (exit 1);
+//  - results.md, results.csv and results.json carry the same numbers (three parsers);
+//  - every number equals what `fusegraph evaluate` reports for the same config and recording
+//    when run separately (second method: sequential, its own output files and table code).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim_test_util.hpp"
+
+namespace fusegraph {
+namespace {
+
+const std::string kBin = std::string(FUSEGRAPH_BINARY_DIR) + "/bin/fusegraph";
+const std::string kSource = FUSEGRAPH_SOURCE_DIR;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// RFC-4180 rows (quoted cells with commas and doubled quotes).
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      rows.back().push_back(cell);
+      cell.clear();
+    } else if (c == '\n') {
+      rows.back().push_back(cell);
+      cell.clear();
+      rows.emplace_back();
+    } else {
+      cell += c;
+    }
+  }
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+/// key -> column -> cell, keyed by the first `key_columns` cells joined with '/'.
+using Table = std::map<std::string, std::map<std::string, std::string>>;
+Table csv_table(const std::string& text, int key_columns) {
+  const auto rows = parse_csv(text);
+  Table t;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    std::string key;
+    for (int k = 0; k < key_columns; ++k) key += (k ? "/" : "") + rows[r][k];
+    for (std::size_t c = 0; c < rows[0].size() && c < rows[r].size(); ++c) {
+      t[key][rows[0][c]] = rows[r][c];
+    }
+  }
+  return t;
+}
+
+/// table[key][column], or a test failure naming what is missing.
+std::string get(const Table& table, const std::string& key, const std::string& column) {
+  const auto row = table.find(key);
+  if (row == table.end()) {
+    ADD_FAILURE() << "no row " << key;
+    return "";
+  }
+  const auto c = row->second.find(column);
+  if (c == row->second.end()) {
+    ADD_FAILURE() << "row " << key << " has no column " << column;
+    return "";
+  }
+  return c->second;
+}
+
+double num(const std::string& cell) { return cell.empty() ? std::nan("") : std::stod(cell); }
+
+const char* const kMetrics[] = {"incl RMSE",  "head RMSE", "total RMSE", "roll RMSE", "roll max",
+                                "pitch RMSE", "pitch max", "yaw RMSE",   "yaw max",   "QRI prec",
+                                "QRI recall", "QRI F1",    "mean NIS",   "NIS in 95%"};
+
+void expect_same(double a, double b, double tolerance, const std::string& what) {
+  if (std::isnan(a) || std::isnan(b)) {
+    EXPECT_EQ(std::isnan(a), std::isnan(b)) << what << ": " << a << " vs " << b;
+  } else {
+    EXPECT_NEAR(a, b, tolerance) << what;
+  }
+}
+
+TEST(CompareCli, TablesAgreeWithEachOtherAndWithEvaluateAndAFailureIsReported) {
+  sim::testing::TempDir dir("compare");
+  // Two short triad recordings: slow walk and fast walk with impacts, 20 s each.
+  for (const char* name : {"slow_walk", "fast_walk_impacts"}) {
+    std::string text = slurp(kSource + "/configs/scenarios/" + std::string(name) + ".yaml");
+    text = std::regex_replace(text, std::regex("layout: seed4"), "layout: triad");
+    text = std::regex_replace(text, std::regex("duration: 300"), "duration: 20");
+    ASSERT_NE(text.find("duration: 20"), std::string::npos);
+    std::ofstream(dir.file(std::string(name) + ".yaml")) << text;
+    const std::string cmd = kBin + " simulate " + dir.file(std::string(name) + ".yaml") +
+                            " --out " + dir.file("data") + " > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  // A pipeline that cannot be built: its source reads a column the recordings do not have.
+  std::string broken = slurp(kSource + "/configs/standard_kf.yaml");
+  broken = std::regex_replace(broken, std::regex("columns: \\[gx, gy, gz\\]"),
+                              "columns: [gx, gy, no_such_column]");
+  ASSERT_NE(broken.find("no_such_column"), std::string::npos);
+  std::ofstream(dir.file("broken.yaml")) << broken;
+
+  const std::string hybrid = kSource + "/configs/sim/hybrid_triad.yaml";
+  const std::string kf = kSource + "/configs/standard_kf.yaml";
+  const std::string cmd = kBin + " compare " + hybrid + " " + dir.file("broken.yaml") + " " + kf +
+                          " --data " + dir.file("data") + " --out " + dir.file("cmp") +
+                          " --jobs 2 > " + dir.file("stdout.txt") + " 2> " + dir.file("stderr.txt");
+  const int rc = std::system(cmd.c_str());
+  ASSERT_NE(rc, -1);
+  EXPECT_NE(WEXITSTATUS(rc), 0) << "a failed run must give a non-zero exit";
+  const std::string err = slurp(dir.file("stderr.txt"));
+  EXPECT_NE(err.find("FAILED: broken on slow_walk"), std::string::npos) << err;
+  EXPECT_NE(err.find("FAILED: broken on fast_walk_impacts"), std::string::npos) << err;
+  EXPECT_NE(err.find("no_such_column"), std::string::npos) << err;
+
+  const Table csv = csv_table(slurp(dir.file("cmp/results.csv")), 2);
+  const std::vector<std::string> recordings = {"fast_walk_impacts", "slow_walk"};
+  for (const auto& rec : recordings) {
+    EXPECT_EQ(get(csv, "broken/" + rec, "status"), "failed");
+    EXPECT_NE(get(csv, "broken/" + rec, "error").find("no_such_column"), std::string::npos);
+    EXPECT_EQ(get(csv, "hybrid_triad/" + rec, "status"), "ok");
+    EXPECT_EQ(get(csv, "standard_kf/" + rec, "status"), "ok");
+    EXPECT_EQ(get(csv, "hybrid_triad/" + rec, "samples"), "4000");  // 20 s at 200 Hz
+  }
+  EXPECT_EQ(get(csv, "broken/mean", "samples"), "0");  // no successful run to average
+  EXPECT_EQ(get(csv, "hybrid_triad/mean", "samples"), "2");
+
+  // JSON: one run or mean object per line; read the metrics with a regex.
+  const std::string json = slurp(dir.file("cmp/results.json"));
+  std::map<std::string, std::map<std::string, double>> from_json;
+  std::istringstream lines(json);
+  std::string line;
+  const std::regex head("\"pipeline\": \"([^\"]+)\", \"(recording|over)\": \"([^\"]+)\"");
+  const std::regex metric("\"([A-Za-z0-9 %]+)\": (null|[-+0-9.eE]+)");
+  while (std::getline(lines, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, head)) continue;
+    const std::string key = m[1].str() + "/" + m[3].str();
+    const auto body = line.find("\"metrics\"");
+    if (body == std::string::npos) continue;
+    const std::string rest = line.substr(body);
+    for (std::sregex_iterator it(rest.begin(), rest.end(), metric), end; it != end; ++it) {
+      from_json[key][(*it)[1].str()] =
+          (*it)[2].str() == "null" ? std::nan("") : std::stod((*it)[2]);
+    }
+  }
+  // Markdown: the "Runs" table, cells rounded to 3 decimals.
+  const std::string md = slurp(dir.file("cmp/results.md"));
+  std::map<std::string, std::vector<std::string>> from_md;
+  std::istringstream md_lines(md.substr(0, md.find("## Means")));
+  while (std::getline(md_lines, line)) {
+    if (line.rfind("| ", 0) != 0 || line.find("| ok |") == std::string::npos) continue;
+    std::vector<std::string> cells;
+    std::stringstream s(line.substr(1));
+    std::string cell;
+    while (std::getline(s, cell, '|')) cells.push_back(cell.substr(1, cell.size() - 2));
+    from_md[cells[0] + "/" + cells[1]] = cells;
+  }
+  EXPECT_EQ(from_md.size(), 4u);
+  EXPECT_NE(md.find("broken on slow_walk"), std::string::npos);
+
+  for (const std::string pipeline : {"hybrid_triad", "standard_kf"}) {
+    // The second method: `fusegraph evaluate` on the same config, sequentially.
+    const std::string config = pipeline == "hybrid_triad" ? hybrid : kf;
+    const std::string report = dir.file(pipeline + "_evaluate.csv");
+    const std::string eval_cmd = kBin + " evaluate " + config + " --data " + dir.file("data") +
+                                 " --out " + dir.file("eval") + " --report " + report +
+                                 " > /dev/null";
+    ASSERT_EQ(std::system(eval_cmd.c_str()), 0) << eval_cmd;
+    const Table evaluated = csv_table(slurp(report), 1);
+    for (const std::string rec : {"fast_walk_impacts", "slow_walk", "mean"}) {
+      const std::string key = pipeline + "/" + rec;
+      for (std::size_t i = 0; i < std::size(kMetrics); ++i) {
+        const std::string m = kMetrics[i];
+        const double c = num(get(csv, key, m));
+        expect_same(c, num(get(evaluated, rec, m)), 1e-12 * std::max(1.0, std::abs(c)),
+                    key + " " + m + " compare vs evaluate");
+        ASSERT_TRUE(from_json.count(key) && from_json.at(key).count(m)) << key << " " << m;
+        expect_same(c, from_json.at(key).at(m), 0.0, key + " " + m + " CSV vs JSON");
+        if (rec != "mean") {
+          ASSERT_TRUE(from_md.count(key) && from_md.at(key).size() > 4 + i) << key;
+          const std::string cell = from_md.at(key).at(4 + i);
+          expect_same(c, cell == "–" ? std::nan("") : std::stod(cell), 5.0001e-4,
+                      key + " " + m + " CSV vs Markdown");
+        }
+      }
+      if (rec != "mean") {
+        EXPECT_EQ(get(csv, key, "samples"), get(evaluated, rec, "samples"));
+      }
+    }
+  }
+  // The shipped hybrid pipeline has QRI labels to score; the standard KF has no QRI column.
+  EXPECT_GT(num(get(csv, "hybrid_triad/slow_walk", "QRI recall")), 0.5);
+  EXPECT_TRUE(get(csv, "standard_kf/slow_walk", "QRI prec").empty());
+  // The summary printed at the end names both good pipelines and the timing line.
+  const std::string out = slurp(dir.file("stdout.txt"));
+  EXPECT_NE(out.find("| hybrid_triad | 2 |"), std::string::npos) << out;
+  EXPECT_NE(out.find("6 runs (2 failed) with 2 jobs"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace fusegraph
