@@ -1,0 +1,108 @@
+// Double-precision replacements for the libm calls on the per-sample hot path of the hybrid
+// filter (DESIGN "Performance"): atan2, the ZYX Euler angles of a rotation matrix, the
+// accelerometer tilt (ALGORITHM §1.3) and the exact one-sample attitude propagation (§1.2, §13.2).
+// Same results as std::atan2 / fusegraph::rotation to rounding (a few ulp, tested against them);
+// special values (zeros, infinities, NaN, tiny ratios) fall back to std::atan2.
+//
+// fast_math::atan2(y, x): |y/x| or |x/y| reduced to t ∈ [0, 1]; c_k = k/16 ≤ t (k = ⌊16t⌋), and
+//   atan t = atan c_k + atan u,  u = (t − c_k)/(1 + t·c_k) ∈ [0, 1/16),
+// atan u by its odd Taylor series to u¹⁵ (truncation < u¹⁷/17 ≈ 3e-21·u), atan c_k from a table
+// (correctly rounded values); both terms are ≥ 0, so nothing cancels. Error ≤ 2 ulp (the test
+// checks 10⁶ random pairs and the table nodes).
+// Doubles only (the Jet-templated rotation.hpp functions keep std::atan2).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "fusegraph/rotation.hpp"
+
+namespace fusegraph::fast_math {
+
+namespace detail {
+inline constexpr double kAtanSixteenths[17] = {0x0.0p+0,
+                                               0x1.ff55bb72cfdeap-5,
+                                               0x1.fd5ba9aac2f6ep-4,
+                                               0x1.7b97b4bce5b02p-3,
+                                               0x1.f5b75f92c80ddp-3,
+                                               0x1.362773707ebccp-2,
+                                               0x1.6f61941e4def1p-2,
+                                               0x1.a64eec3cc23fdp-2,
+                                               0x1.dac670561bb4fp-2,
+                                               0x1.0657e94db30d0p-1,
+                                               0x1.1e00babdefeb4p-1,
+                                               0x1.345f01cce37bbp-1,
+                                               0x1.4978fa3269ee1p-1,
+                                               0x1.5d58987169b18p-1,
+                                               0x1.700a7c5784634p-1,
+                                               0x1.819d0b7158a4dp-1,
+                                               0x1.921fb54442d18p-1};  // atan(k/16), k = 0..16
+inline constexpr double kHalfPiHi = 0x1.921fb54442d18p+0;              // π/2 = hi + lo
+inline constexpr double kHalfPiLo = 6.123233995736766e-17;
+inline constexpr double kPiHi = 0x1.921fb54442d18p+1;  // π = hi + lo
+inline constexpr double kPiLo = 1.2246467991473532e-16;
+}  // namespace detail
+
+/// atan2(y, x) in [−π, π], within 2 ulp of std::atan2 (which handles the special values).
+inline double atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool swap = ay > ax;
+  const double num = swap ? ax : ay, den = swap ? ay : ax;
+  // NaN, ±∞, zeros and ratios below 2⁻⁵⁰⁰ (no underflow in the series): the library.
+  if (!(num > 0x1p-500 * den) || !(den < HUGE_VAL)) return std::atan2(y, x);
+  const double t = num / den;                // [0, 1]
+  const int k = static_cast<int>(t * 16.0);  // c = k/16 ≤ t: no cancellation below
+  const double c = k * (1.0 / 16.0);
+  const double u = (t - c) / (1.0 + t * c);  // [0, 1/16); t − c is exact (Sterbenz)
+  const double u2 = u * u;
+  const double series =
+      u - u * u2 *
+              (1.0 / 3.0 -
+               u2 * (1.0 / 5.0 -
+                     u2 * (1.0 / 7.0 -
+                           u2 * (1.0 / 9.0 -
+                                 u2 * (1.0 / 11.0 - u2 * (1.0 / 13.0 - u2 * (1.0 / 15.0)))))));
+  double a = detail::kAtanSixteenths[k] + series;  // atan(t) ∈ [0, π/4]
+  if (swap) a = (detail::kHalfPiHi - a) + detail::kHalfPiLo;
+  if (x < 0.0) a = (detail::kPiHi - a) + detail::kPiLo;
+  return std::signbit(y) ? -a : a;
+}
+
+/// rotation::matrix_to_euler with fast_math::atan2 (same gimbal-lock rule).
+inline Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& r) {
+  const double cos_pitch = std::sqrt(r(0, 0) * r(0, 0) + r(1, 0) * r(1, 0));
+  const double pitch = fast_math::atan2(-r(2, 0), cos_pitch);
+  if (cos_pitch < 1e-12) return {fast_math::atan2(-r(1, 2), r(1, 1)), pitch, 0.0};
+  return {fast_math::atan2(r(2, 1), r(2, 2)), pitch, fast_math::atan2(r(1, 0), r(0, 0))};
+}
+
+/// rotation::tilt_from_specific_force with fast_math::atan2 (ALGORITHM §1.3).
+inline Eigen::Vector2d tilt_from_specific_force(const Eigen::Vector3d& f) {
+  return {fast_math::atan2(f[1], f[2]),
+          fast_math::atan2(-f[0], std::sqrt(f[1] * f[1] + f[2] * f[2]))};
+}
+
+/// rotation::propagate_attitude (q ⊗ exp(ω·dt), renormalised) without libm for the rotation
+/// angles of one sample: for |ω·dt| < 0.1 rad (20 rad/s at 200 Hz) cos(φ/2) and sin(φ/2)/φ come
+/// from their Taylor series to φ¹⁰ (truncation < (φ/2)¹²/12! < 5e-25); larger angles use
+/// rotation::.
+inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
+                                             const Eigen::Vector3d& omega, double dt) {
+  const Eigen::Vector3d phi = omega * dt;
+  const double angle2 = phi.squaredNorm();
+  if (!(angle2 < 0.01)) return rotation::propagate_attitude<double>(q, omega, dt);
+  const double h2 = 0.25 * angle2;  // (φ/2)²
+  const double w =
+      1.0 -
+      h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0 * (1.0 - h2 / 90.0))));
+  const double k =  // sin(φ/2)/φ
+      0.5 *
+      (1.0 -
+       h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0 * (1.0 - h2 / 110.0)))));
+  Eigen::Quaterniond out = q * Eigen::Quaterniond(w, k * phi[0], k * phi[1], k * phi[2]);
+  out.coeffs() /= out.coeffs().norm();
+  return out;
+}
+
+}  // namespace fusegraph::fast_math
