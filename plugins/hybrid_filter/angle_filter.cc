@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "fusegraph/fast_math.hpp"
 #include "fusegraph/rotation.hpp"
 
 namespace fusegraph::hybrid {
@@ -79,9 +80,10 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
   const double t = config_.period;
   if (config_.propagation == Propagation::kExact) {
     // Exact attitude propagation (ALGORITHM §13.2): quaternion exponential of ω_c·T.
-    q_ = rotation::propagate_attitude<double>(q_, omega_c, t);
+    // fast_math: the same functions without libm trigonometry (results equal to rounding).
+    q_ = fast_math::propagate_attitude(q_, omega_c, t);
     const Eigen::Matrix3d r = q_.toRotationMatrix();
-    euler_ = rotation::matrix_to_euler<double>(r);
+    euler_ = fast_math::matrix_to_euler(r);
     trig_pred_ = rotation::roll_pitch_trig(r);
   } else {
     // The seed's forward-Euler Euler-angle update (§1.2, §5.5): θ⁺ = θ + T·E(θ̄)·ω_c.
@@ -105,18 +107,38 @@ bool AngleFilter::update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double
   const double qs = config_.sigma_qs / config_.gravity;
   r.diagonal().array() += qs * qs;
   Eigen::Vector2d x = euler_.head<2>();
-  ws_.innovation() = Eigen::Vector2d(wrap_small(tilt(0) - x(0)), tilt(1) - x(1));
-  innovation_ = ws_.innovation();
-  updated_ = ws_.update_with_innovation(x, p_, Eigen::Matrix2d::Identity(), r);
-  s_ = ws_.S();
+  const Eigen::Vector2d e(wrap_small(tilt(0) - x(0)), tilt(1) - x(1));
+  innovation_ = e;
+  // The kalman.hpp update (ALGORITHM §4.1, Joseph form, same refusal rule) written out for H = I
+  // and 2×2 matrices: S = P⁻ + R, K = P⁻ S⁻¹ with the closed-form inverse of S.
+  Eigen::Matrix2d s = p_ + r;
+  kalman::symmetrize(s);
+  s_ = s;
+  const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1);
+  updated_ = false;
+  if (e.allFinite() && s.allFinite() && s(0, 0) > 0.0 && s(1, 1) > 0.0 && det > 0.0) {
+    Eigen::Matrix2d s_inv;
+    s_inv << s(1, 1), -s(0, 1), -s(0, 1), s(0, 0);
+    s_inv /= det;
+    const Eigen::Matrix2d k = p_ * s_inv;
+    const Eigen::Vector2d dx = k * e;
+    const double nis = e.dot(s_inv * e);
+    if (dx.allFinite() && std::isfinite(nis)) {
+      x += dx;
+      const Eigen::Matrix2d a = Eigen::Matrix2d::Identity() - k;  // I − K H
+      p_ = a * p_ * a.transpose() + k * r * k.transpose();
+      kalman::symmetrize(p_);
+      gain_ = k;
+      nis_ = nis;
+      updated_ = true;
+    }
+  }
   if (!updated_) {
     ++refused_;
     nis_ = 0.0;
     finish_step();
     return false;
   }
-  gain_ = ws_.gain();
-  nis_ = ws_.nis();
   Eigen::Vector2d delta = x - euler_.head<2>();
   if (config_.propagation == Propagation::kEuler) {
     euler_(0) = wrap_angle(x(0));

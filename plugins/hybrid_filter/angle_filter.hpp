@@ -89,7 +89,6 @@ class AngleFilter {
   rotation::RollPitchTrig<double> trig_{0.0, 1.0, 0.0, 1.0};
   rotation::RollPitchTrig<double> trig_pred_{0.0, 1.0, 0.0, 1.0};  // of θ⁻ (exact mode)
   Eigen::Matrix2d p_ = Eigen::Matrix2d::Identity();
-  kalman::KalmanWorkspace<2, 2> ws_;
   Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
   Eigen::Matrix2d gain_ = Eigen::Matrix2d::Zero();
