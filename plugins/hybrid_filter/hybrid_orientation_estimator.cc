@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "fusegraph/fast_math.hpp"
 #include "fusegraph/rotation.hpp"
 
 namespace fusegraph::hybrid {
@@ -99,7 +101,9 @@ void HybridOrientationEstimator::push_window_sample(const Eigen::Vector2d& tilt,
     // the rectangle rule lags the sampled angle by T/2·θ̇, which biases the window slope by
     // T/2·θ̈ (≈ 5e-3 rad/s for a 1.2 s gait sway at 200 Hz; measured on the test generator).
     phi_g_ += 0.5 * config_.period * (r12 + last_r12_);
-    unwrapped(0) = last_tilt_(0) + rot::wrap_angle(tilt(0) - last_tilt_(0));  // roll near ±π
+    const double step = tilt(0) - last_tilt_(0);  // roll near ±π (wrap_angle is exact below π)
+    unwrapped(0) =
+        last_tilt_(0) + (std::abs(step) < std::numbers::pi ? step : rot::wrap_angle(step));
   }
   last_r12_ = r12;
   last_tilt_ = unwrapped;
@@ -152,7 +156,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   const bool standard = config_.mode == HybridMode::kStandard;
   const bool qri = in.qri && accel_ok;
   const Eigen::Vector2d tilt = (qri || (standard && accel_ok))
-                                   ? rot::tilt_from_specific_force<double>(in.accel)
+                                   ? fast_math::tilt_from_specific_force(in.accel)
                                    : Eigen::Vector2d::Zero();
   bool gamma_aew = false;
   int n = 0;
