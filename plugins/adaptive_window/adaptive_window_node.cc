@@ -2,7 +2,9 @@
 #include "adaptive_window_node.hpp"
 
 #include <cmath>
+#include <numbers>
 
+#include "fusegraph/fast_math.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph/rotation.hpp"
 
@@ -58,7 +60,7 @@ void AdaptiveWindowNode::step(const Tick& tick) {
     if (accel_in_.valid()) {
       const Eigen::Vector3d a = accel_in_.value();
       ok = a.allFinite() && a.squaredNorm() > 0.0;
-      if (ok) tilt = rotation::tilt_from_specific_force<double>(a);
+      if (ok) tilt = fast_math::tilt_from_specific_force(a);  // §1.3, libm-free atan2
       stamp = accel_in_.stamp();
     }
   } else if (tilt_in_.valid()) {
@@ -75,7 +77,10 @@ void AdaptiveWindowNode::step(const Tick& tick) {
   if (!qri) {
     ring_.clear();  // ALGORITHM §4.2 buffer rule
   } else {
-    if (ring_.size() > 0) tilt(0) = last_(0) + rotation::wrap_angle(tilt(0) - last_(0));
+    if (ring_.size() > 0) {
+      const double step = tilt(0) - last_(0);  // wrap_angle is the identity below π
+      tilt(0) = last_(0) + (std::abs(step) < std::numbers::pi ? step : rotation::wrap_angle(step));
+    }
     last_ = tilt;
     ring_.push(tilt);
   }
