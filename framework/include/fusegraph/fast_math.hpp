@@ -92,14 +92,18 @@ inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
   const Eigen::Vector3d phi = omega * dt;
   const double angle2 = phi.squaredNorm();
   if (!(angle2 < 0.01)) return rotation::propagate_attitude<double>(q, omega, dt);
-  const double h2 = 0.25 * angle2;  // (φ/2)²
+  const double h2 = 0.25 * angle2;  // (φ/2)²; constants as reciprocals (no division)
   const double w =
-      1.0 -
-      h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0 * (1.0 - h2 / 90.0))));
+      1.0 - h2 * 0.5 *
+                (1.0 - h2 * (1.0 / 12.0) *
+                           (1.0 - h2 * (1.0 / 30.0) *
+                                      (1.0 - h2 * (1.0 / 56.0) * (1.0 - h2 * (1.0 / 90.0)))));
   const double k =  // sin(φ/2)/φ
       0.5 *
-      (1.0 -
-       h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0 * (1.0 - h2 / 110.0)))));
+      (1.0 - h2 * (1.0 / 6.0) *
+                 (1.0 - h2 * (1.0 / 20.0) *
+                            (1.0 - h2 * (1.0 / 42.0) *
+                                       (1.0 - h2 * (1.0 / 72.0) * (1.0 - h2 * (1.0 / 110.0))))));
   Eigen::Quaterniond out = q * Eigen::Quaterniond(w, k * phi[0], k * phi[1], k * phi[2]);
   out.coeffs() /= out.coeffs().norm();
   return out;
