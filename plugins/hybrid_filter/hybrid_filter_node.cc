@@ -153,6 +153,10 @@ void HybridFilterNode::start() {
     throw std::runtime_error(name() + ": drift_measurement: seed needs the 'rate' input");
   }
   estimator_.configure(config_);
+  // Connections are fixed once the graph starts: look them up here, not in every step().
+  gamma_f_connected_ = gamma_f_in_.connected();
+  gamma_aew_connected_ = gamma_aew_in_.connected();
+  rate_connected_ = rate_in_.connected();
   qri_prev_ = false;
   samples_ = gamma_theta_ = gamma_d_ = forgetting_ = 0;
 }
@@ -165,16 +169,16 @@ void HybridFilterNode::step(const Tick& tick) {
       accel_in_.valid() ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Constant(nan);
   if (hybrid_) {
     in.qri = qri_in_.on();
-    in.gamma_f = gamma_f_in_.connected() ? !(gamma_f_in_.valid() && gamma_f_in_.scalar() == 0.0)
-                                         : !(in.qri && !qri_prev_);
+    in.gamma_f = gamma_f_connected_ ? !(gamma_f_in_.valid() && gamma_f_in_.scalar() == 0.0)
+                                    : !(in.qri && !qri_prev_);
     qri_prev_ = in.qri;
-    if (gamma_aew_in_.connected()) {
+    if (gamma_aew_connected_) {
       in.window_given = true;
       const bool window_ok = window_in_.valid() && window_in_.scalar() >= 0.0 &&
                              window_in_.scalar() <= 1e6;  // also rejects NaN
       in.gamma_aew = gamma_aew_in_.on() && window_ok;
       in.window = window_ok ? static_cast<int>(window_in_.scalar()) : 0;
-      if (rate_in_.connected() && rate_in_.valid()) in.rate = rate_in_.value();
+      if (rate_connected_ && rate_in_.valid()) in.rate = rate_in_.value();
       if (!in.rate.allFinite()) in.gamma_aew = false;
     }
   }

@@ -40,6 +40,7 @@ class HybridFilterNode final : public Node {
   HybridOrientationEstimator estimator_;
   bool hybrid_ = true;
   bool qri_prev_ = false;
+  bool gamma_f_connected_ = false, gamma_aew_connected_ = false, rate_connected_ = false;
   std::int64_t samples_ = 0, gamma_theta_ = 0, gamma_d_ = 0, forgetting_ = 0;
   InputPort<3> gyro_in_, accel_in_;
   InputPort<1> qri_in_, gamma_f_in_, gamma_aew_in_, window_in_;
