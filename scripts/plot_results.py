@@ -86,7 +86,10 @@ def columns(est, prefix):
 
 
 def window(t, args):
+    """The samples of [t0 + start, t0 + start + span]; from t0 when the run is shorter."""
     t0 = t[0] + args.start
+    if t0 > t[-1]:
+        t0 = t[0]
     sel = t >= t0
     if args.span > 0:
         sel &= t <= t0 + args.span
