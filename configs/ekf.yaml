@@ -7,7 +7,7 @@ nodes:
   imu:
     type: csv_source
     params:
-      path: ../examples/data/walk.csv
+      path: ../out/demo/walk.csv    # made by scripts/demo (fusegraph simulate configs/scenarios/example_walk.yaml)
       outputs:
         gyro:  {type: vector3, columns: [gx, gy, gz]}
         accel: {type: vector3, columns: [ax, ay, az]}

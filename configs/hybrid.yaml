@@ -10,7 +10,7 @@ nodes:
   imu:
     type: csv_source
     params:
-      path: ../examples/data/walk.csv
+      path: ../out/demo/walk.csv    # made by scripts/demo (fusegraph simulate configs/scenarios/example_walk.yaml)
       outputs:
         raw: {type: vector<6>, columns: [ax, ay, az, gx, gy, gz]}
   model:

@@ -6,6 +6,7 @@ add_library(framework SHARED
   src/config_tree.cc
   src/yaml_tree.cc
   src/params.cc
+  src/params_matrix.cc
   src/port.cc
   src/ports.cc
   src/registry.cc

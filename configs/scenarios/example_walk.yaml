@@ -1,11 +1,11 @@
-# The README's demo: one minute of walking (λ_qs = 0.5) in SI units (triad layout), with the
+# The example log of scripts/demo (out/demo/walk.csv): 30 s of walking (λ_qs = 0.5) in SI units (triad layout), with the
 # gyro bias drifting, so the hybrid filter has something to learn (ALGORITHM §8.1).
 scenario: walking
-name: demo_walk
+name: walk
 seed: 7
 sample_rate: 200
 layout: triad
-duration: 60
+duration: 30
 motion:
   gait_period: 1.4
   quasi_static_fraction: 0.5

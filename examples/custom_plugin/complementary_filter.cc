@@ -25,14 +25,14 @@ void ComplementaryFilter::step(const fusegraph::Tick& tick) {
   last_time_ = tick.time;
   first_ = false;
   if (gyro_.valid() && gyro_.value().allFinite() && dt > 0) {
-    theta_ += dt * fusegraph::euler_rate_matrix(Eigen::Vector3d(theta_)) * gyro_.value();
+    theta_ += dt * fusegraph::rotation::euler_rate_matrix(Eigen::Vector3d(theta_)) * gyro_.value();
   }
   if (accel_.valid() && accel_.value().allFinite() && accel_.value().norm() > 0) {
     const Eigen::Vector2d tilt =
-        fusegraph::tilt_from_specific_force(Eigen::Vector3d(accel_.value()));
+        fusegraph::rotation::tilt_from_specific_force(Eigen::Vector3d(accel_.value()));
     theta_.head<2>() = (1.0 - alpha_) * theta_.head<2>() + alpha_ * tilt;
   }
-  theta_.y() = fusegraph::clamp_pitch(theta_.y());
+  theta_.y() = fusegraph::rotation::clamp_pitch(theta_.y());
   euler_.set(theta_, tick.time);
 }
 
