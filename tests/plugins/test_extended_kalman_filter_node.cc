@@ -331,3 +331,48 @@ TEST_F(EkfNodeTest, ShippedConfigRunsForBothModels) {
 
 }  // namespace
 }  // namespace fusegraph::math_test
+
+namespace fusegraph::math_test {
+namespace {
+
+// six_state with its optional ports: γ_θ, γ_d from the file switch the rows; with both off the
+// step is predict-only (no innovation, no NIS), with γ_d on the tilt-rate rows are used.
+TEST_F(EkfNodeTest, SixStateSwitchPortsGateTheRows) {
+  const Truth t = simulate(300, 0.005, Eigen::Vector3d::Zero(), 0.2);
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t,gx,gy,gz,ax,ay,az,rx,ry,gt,gd\n";
+  for (size_t k = 0; k < t.gyro.size(); ++k) {
+    const int gt = (k / 50) % 2 == 0 ? 1 : 0;  // γ_θ on, off, on, ...
+    const int gd = k >= 200 ? 1 : 0;
+    csv << 0.005 * k << "," << t.gyro[k][0] << "," << t.gyro[k][1] << "," << t.gyro[k][2] << ","
+        << t.accel[k][0] << "," << t.accel[k][1] << "," << t.accel[k][2] << ",0,0," << gt << ","
+        << gd << "\n";
+  }
+  file("imu.csv", csv.str());
+  const std::string yaml =
+      "nodes:\n"
+      "  imu: {type: csv_source, params: {path: imu.csv, outputs: {gyro: {type: vector3, "
+      "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}, rate: {type: "
+      "'vector<2>', columns: [rx, ry]}, gt: {type: flag, columns: [gt]}, gd: {type: flag, "
+      "columns: [gd]}}}}\n"
+      "  ekf: {type: extended_kalman_filter, params: {model: six_state, tilt_rate_input: true,\n"
+      "        switch_inputs: true}}\n"
+      "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, innovation, nis]}}\n"
+      "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, imu.rate -> ekf.tilt_rate,\n"
+      "  imu.gt -> ekf.gamma_theta, imu.gd -> ekf.gamma_d, ekf.euler -> out.euler,\n"
+      "  ekf.innovation -> out.innovation, ekf.nis -> out.nis]\n";
+  Graph g = build_graph(yaml, dir_.string());
+  g.run();
+  const Table out = read_csv(path("out.csv"));
+  ASSERT_EQ(out.rows(), t.gyro.size());
+  for (size_t k = 1; k < out.rows(); ++k) {
+    const bool gt = (k / 50) % 2 == 0, gd = k >= 200;
+    EXPECT_EQ(std::isnan(out.at("nis")[k]), !gt && !gd) << k;
+    EXPECT_EQ(std::isnan(out.at("innovation.3")[k]), !gt && !gd) << k;
+    ASSERT_TRUE(std::isfinite(out.at("euler.pitch")[k]));
+  }
+}
+
+}  // namespace
+}  // namespace fusegraph::math_test
