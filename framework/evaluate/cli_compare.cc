@@ -123,7 +123,7 @@ std::mutex build_mutex;
 void run_one(const CompareArgs& a, eval::CompareRun& run) {
   const auto start = std::chrono::steady_clock::now();
   try {
-    run.truth_path = eval::truth_path_for(run.recording_path);
+    run.truth_path = fs::absolute(eval::truth_path_for(run.recording_path)).string();
     std::unique_ptr<Graph> graph;
     {
       std::lock_guard<std::mutex> lock(build_mutex);
@@ -209,8 +209,8 @@ int compare(const CompareArgs& a) {
       run.config = a.configs[c];
       run.recording_path = rec;
       run.recording = eval::recording_name(rec);
-      run.estimate_path =
-          (fs::path(a.out) / (run.pipeline + "__" + run.recording + ".csv")).string();
+      run.estimate_path =  // absolute, so that results.csv can be read from anywhere
+          fs::absolute(fs::path(a.out) / (run.pipeline + "__" + run.recording + ".csv")).string();
       try {
         run.groups = broad_groups(rec, run.recording);
       } catch (const std::exception& e) {
