@@ -6,7 +6,8 @@
 //
 // fast_math::atan2(y, x): |y/x| or |x/y| reduced to t ∈ [0, 1]; c_k = k/16 ≤ t (k = ⌊16t⌋), and
 //   atan t = atan c_k + atan u,  u = (t − c_k)/(1 + t·c_k) ∈ [0, 1/16),
-// atan u by its odd Taylor series to u¹⁵ (truncation < u¹⁷/17 ≈ 3e-21·u), atan c_k from a table
+// atan u by its odd Taylor series to u¹⁵ (truncation < u¹⁷/17 ≈ 3e-21·u; Estrin evaluation),
+// atan c_k from a table
 // (correctly rounded values); both terms are ≥ 0, so nothing cancels. Error ≤ 2 ulp (the test
 // checks 10⁶ random pairs and the table nodes).
 // Doubles only (the Jet-templated rotation.hpp functions keep std::atan2).
@@ -55,14 +56,12 @@ inline double atan2(double y, double x) {
   const int k = static_cast<int>(t * 16.0);  // c = k/16 ≤ t: no cancellation below
   const double c = k * (1.0 / 16.0);
   const double u = (t - c) / (1.0 + t * c);  // [0, 1/16); t − c is exact (Sterbenz)
-  const double u2 = u * u;
-  const double series =
-      u - u * u2 *
-              (1.0 / 3.0 -
-               u2 * (1.0 / 5.0 -
-                     u2 * (1.0 / 7.0 -
-                           u2 * (1.0 / 9.0 -
-                                 u2 * (1.0 / 11.0 - u2 * (1.0 / 13.0 - u2 * (1.0 / 15.0)))))));
+  // atan u = u + u³·P(u²), P(z) = −1/3 + z/5 − z²/7 + … − z⁶/15, by Estrin's scheme: a few
+  // independent products instead of one long Horner chain (latency, not instruction count).
+  const double z = u * u, z2 = z * z, z4 = z2 * z2;
+  const double p = (-1.0 / 3.0 + z * (1.0 / 5.0)) + z2 * (-1.0 / 7.0 + z * (1.0 / 9.0)) +
+                   z4 * ((-1.0 / 11.0 + z * (1.0 / 13.0)) + z2 * (-1.0 / 15.0));
+  const double series = u + (u * z) * p;
   double a = detail::kAtanSixteenths[k] + series;  // atan(t) ∈ [0, π/4]
   if (swap) a = (detail::kHalfPiHi - a) + detail::kHalfPiLo;
   if (x < 0.0) a = (detail::kPiHi - a) + detail::kPiLo;
