@@ -37,6 +37,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   list(APPEND FUSEGRAPH_WARNINGS -Wno-restrict)
 endif()
 if(FUSEGRAPH_SANITIZE)
+  # ASan's instrumentation makes GCC 12 report false -Wmaybe-uninitialized inside libstdc++
+  # (std::function in <regex>); the Release build keeps the warning as an error.
+  list(APPEND FUSEGRAPH_WARNINGS -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
