@@ -46,51 +46,8 @@ struct CompareArgs {
   eval::EvaluationOptions options;
 };
 
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-/// The recordings named by files and folders (a folder: its *.csv and *.csv.gz except truth and
-/// estimate files), sorted per folder — the same selection as `fusegraph evaluate`.
-std::vector<std::string> find_recordings(const std::vector<std::string>& data) {
-  std::vector<std::string> out;
-  auto is_recording = [](const fs::path& p) {
-    const std::string n = p.filename().string();
-    return (ends_with(n, ".csv") || ends_with(n, ".csv.gz")) && !ends_with(n, "_truth.csv") &&
-           n.find("__") == std::string::npos;
-  };
-  for (const std::string& d : data) {
-    if (fs::is_directory(d)) {
-      std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(d)) {
-        if (e.is_regular_file() && is_recording(e.path())) found.push_back(e.path().string());
-      }
-      std::sort(found.begin(), found.end());
-      out.insert(out.end(), found.begin(), found.end());
-    } else if (fs::exists(d)) {
-      out.push_back(d);
-    } else {
-      throw std::runtime_error(d + ": no such file or folder");
-    }
-  }
-  if (out.empty()) throw std::runtime_error("--data: no recordings (*.csv, *.csv.gz) found");
-  return out;
-}
-
-/// Names of the nodes of `type` in the config, in file order.
-std::vector<std::string> nodes_of_type(const ConfigPtr& root, const std::string& type) {
-  std::vector<std::string> names;
-  const ConfigPtr nodes = root->get("nodes");
-  if (!nodes || nodes->kind != ConfigNode::Kind::kMap) return names;
-  for (const auto& [name, spec] : nodes->map) {
-    const ConfigPtr t = spec ? spec->get("type") : nullptr;
-    if (t && t->kind == ConfigNode::Kind::kScalar && t->scalar == type) names.push_back(name);
-  }
-  return names;
-}
-
 std::string only_node(const ConfigPtr& root, const std::string& type, const std::string& config) {
-  const auto found = nodes_of_type(root, type);
+  const auto found = eval::nodes_of_type(root, type);
   if (found.size() != 1) {
     throw std::runtime_error(config + ": compare needs exactly one " + type + " node, found " +
                              std::to_string(found.size()));
@@ -135,7 +92,7 @@ void run_one(const CompareArgs& a, eval::CompareRun& run) {
       const fs::path calibration =
           fs::path(run.recording_path).parent_path() / (run.recording + "_calibration.yaml");
       if (fs::exists(calibration)) {
-        for (const std::string& model : nodes_of_type(root, "imu_model")) {
+        for (const std::string& model : eval::nodes_of_type(root, "imu_model")) {
           options.overrides.push_back(model + ".calibration=" + yaml_quoted(calibration.string()));
         }
       }
@@ -198,7 +155,7 @@ double cpu_seconds() {
 }
 
 int compare(const CompareArgs& a) {
-  const std::vector<std::string> recordings = find_recordings(a.data);
+  const std::vector<std::string> recordings = eval::find_recordings(a.data);
   const std::vector<std::string> pipelines = pipeline_names(a.configs);
   fs::create_directories(a.out);
   std::vector<eval::CompareRun> runs;

@@ -33,51 +33,10 @@ struct EvaluateArgs {
   eval::EvaluationOptions options;
 };
 
-/// The recordings named by files and folders (a folder: its *.csv and *.csv.gz, truth and
-/// estimate files excluded), sorted.
-std::vector<std::string> recordings(const std::vector<std::string>& data) {
-  std::vector<std::string> out;
-  auto is_recording = [](const fs::path& p) {
-    const std::string n = p.filename().string();
-    auto ends = [&](const std::string& s) {
-      return n.size() >= s.size() && n.compare(n.size() - s.size(), s.size(), s) == 0;
-    };
-    return (ends(".csv") || ends(".csv.gz")) && !ends("_truth.csv") && n.find("__") == n.npos;
-  };
-  for (const std::string& d : data) {
-    if (fs::is_directory(d)) {
-      std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(d)) {
-        if (e.is_regular_file() && is_recording(e.path())) found.push_back(e.path().string());
-      }
-      std::sort(found.begin(), found.end());
-      out.insert(out.end(), found.begin(), found.end());
-    } else if (fs::exists(d)) {
-      out.push_back(d);
-    } else {
-      throw std::runtime_error(d + ": no such file or folder");
-    }
-  }
-  if (out.empty()) throw std::runtime_error("--data: no recordings (*.csv, *.csv.gz) found");
-  return out;
-}
-
-/// Names of the nodes of `type` in the config, in file order.
-std::vector<std::string> nodes_of_type(const ConfigPtr& root, const std::string& type) {
-  std::vector<std::string> names;
-  const ConfigPtr nodes = root->get("nodes");
-  if (!nodes || nodes->kind != ConfigNode::Kind::kMap) return names;
-  for (const auto& [name, spec] : nodes->map) {
-    const ConfigPtr t = spec ? spec->get("type") : nullptr;
-    if (t && t->kind == ConfigNode::Kind::kScalar && t->scalar == type) names.push_back(name);
-  }
-  return names;
-}
-
 std::string pick(const ConfigPtr& root, const std::string& chosen, const std::string& type,
                  const std::string& config, const char* option) {
   if (!chosen.empty()) return chosen;
-  const auto found = nodes_of_type(root, type);
+  const auto found = eval::nodes_of_type(root, type);
   if (found.size() != 1) {
     std::string list;
     for (const auto& f : found) list += (list.empty() ? "" : ", ") + f;
@@ -102,7 +61,7 @@ eval::TrialResult run_one(const EvaluateArgs& a, const std::string& recording) {
   options.overrides = {source + ".path=" + quoted(recording), sink + ".path=" + quoted(output)};
   const fs::path calibration = fs::path(recording).parent_path() / (name + "_calibration.yaml");
   if (fs::exists(calibration)) {
-    for (const std::string& model : nodes_of_type(root, "imu_model")) {
+    for (const std::string& model : eval::nodes_of_type(root, "imu_model")) {
       options.overrides.push_back(model + ".calibration=" + quoted(calibration.string()));
     }
   }
@@ -168,7 +127,7 @@ void add_evaluate_command(CLI::App& app, int& status) {
       ->check(CLI::Range(1, 100));
   cmd->add_option("--report", a->report, "also write the table to this file (.md or .csv)");
   cmd->callback([a, &status] {
-    const std::vector<std::string> recs = recordings(a->data);
+    const std::vector<std::string> recs = eval::find_recordings(a->data);
     std::vector<eval::TrialResult> results;
     for (const std::string& r : recs) {
       if (show_progress()) std::fprintf(stderr, "evaluating %s ...\n", r.c_str());

@@ -1,5 +1,6 @@
 #include "fusegraph/eval/trial.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -277,6 +278,45 @@ std::string format_results_csv(const std::vector<TrialResult>& trials) {
   for (const Column& c : columns()) out += "," + number(mean_of(trials, c.value), "%.9g", "");
   out += "\n";
   return out;
+}
+
+/// The recordings named by files and folders (a folder: its *.csv and *.csv.gz except truth and
+/// estimate files), sorted per folder.
+std::vector<std::string> find_recordings(const std::vector<std::string>& data) {
+  std::vector<std::string> out;
+  auto is_recording = [](const std::filesystem::path& p) {
+    const std::string n = p.filename().string();
+    return (ends_with(n, ".csv") || ends_with(n, ".csv.gz")) && !ends_with(n, "_truth.csv") &&
+           n.find("__") == std::string::npos;
+  };
+  for (const std::string& d : data) {
+    if (std::filesystem::is_directory(d)) {
+      std::vector<std::string> found;
+      for (const auto& e : std::filesystem::directory_iterator(d)) {
+        if (e.is_regular_file() && is_recording(e.path())) found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      out.insert(out.end(), found.begin(), found.end());
+    } else if (std::filesystem::exists(d)) {
+      out.push_back(d);
+    } else {
+      throw std::runtime_error(d + ": no such file or folder");
+    }
+  }
+  if (out.empty()) throw std::runtime_error("--data: no recordings (*.csv, *.csv.gz) found");
+  return out;
+}
+
+/// Names of the nodes of `type` in the config, in file order.
+std::vector<std::string> nodes_of_type(const ConfigPtr& root, const std::string& type) {
+  std::vector<std::string> names;
+  const ConfigPtr nodes = root->get("nodes");
+  if (!nodes || nodes->kind != ConfigNode::Kind::kMap) return names;
+  for (const auto& [name, spec] : nodes->map) {
+    const ConfigPtr t = spec ? spec->get("type") : nullptr;
+    if (t && t->kind == ConfigNode::Kind::kScalar && t->scalar == type) names.push_back(name);
+  }
+  return names;
 }
 
 }  // namespace fusegraph::eval

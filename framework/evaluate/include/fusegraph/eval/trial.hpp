@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "fusegraph/config_tree.hpp"
 #include "fusegraph/eval/metrics.hpp"
 
 namespace fusegraph::eval {
@@ -69,5 +70,12 @@ TrialResult evaluate_trial(const std::string& estimate_csv, const std::string& t
 std::string format_results(const std::vector<TrialResult>& trials);
 /// The same as CSV (one row per trial, then `mean`).
 std::string format_results_csv(const std::vector<TrialResult>& trials);
+
+/// The recordings named by files and folders (a folder: its *.csv and *.csv.gz except truth and
+/// estimate files), sorted per folder. Throws if a name does not exist or nothing is found.
+std::vector<std::string> find_recordings(const std::vector<std::string>& data);
+
+/// Names of the nodes of `type` in a parsed pipeline config, in file order.
+std::vector<std::string> nodes_of_type(const ConfigPtr& root, const std::string& type);
 
 }  // namespace fusegraph::eval
