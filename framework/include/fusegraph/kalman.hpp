@@ -91,6 +91,11 @@ class KalmanWorkspace {
         ldlt_(m) {
     innovation_.setZero();
     s_.setZero();
+    // Eigen's LDLT(size) leaves its `info` enum uninitialised, so copying or moving a fresh
+    // workspace read an indeterminate value (UBSan). Factorising I once gives it a defined state.
+    s_.setIdentity();
+    ldlt_.compute(s_);
+    s_.setZero();
   }
 
   int states() const { return n_; }
