@@ -8,8 +8,6 @@
 namespace fusegraph::eval {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
-
 std::string number(double v, const char* format, const char* missing) {
   if (!std::isfinite(v)) return missing;
   char text[64];
@@ -51,25 +49,7 @@ std::int64_t scored(const TrialResult& r) { return r.counted - r.missing_estimat
 
 }  // namespace
 
-const std::vector<CompareMetric>& compare_metrics() {
-  static const std::vector<CompareMetric> m = {
-      {"incl RMSE", [](const TrialResult& r) { return kDeg * r.errors.inclination.rms(); }},
-      {"head RMSE", [](const TrialResult& r) { return kDeg * r.errors.heading.rms(); }},
-      {"total RMSE", [](const TrialResult& r) { return kDeg * r.errors.total.rms(); }},
-      {"roll RMSE", [](const TrialResult& r) { return kDeg * r.errors.roll.rms(); }},
-      {"roll max", [](const TrialResult& r) { return kDeg * r.errors.roll.max_abs(); }},
-      {"pitch RMSE", [](const TrialResult& r) { return kDeg * r.errors.pitch.rms(); }},
-      {"pitch max", [](const TrialResult& r) { return kDeg * r.errors.pitch.max_abs(); }},
-      {"yaw RMSE", [](const TrialResult& r) { return kDeg * r.errors.yaw.rms(); }},
-      {"yaw max", [](const TrialResult& r) { return kDeg * r.errors.yaw.max_abs(); }},
-      {"QRI prec", [](const TrialResult& r) { return r.qri.precision(); }},
-      {"QRI recall", [](const TrialResult& r) { return r.qri.recall(); }},
-      {"QRI F1", [](const TrialResult& r) { return r.qri.f1(); }},
-      {"mean NIS", [](const TrialResult& r) { return r.nis.mean(); }},
-      {"NIS in 95%", [](const TrialResult& r) { return r.nis.fraction_inside(); }},
-  };
-  return m;
-}
+const std::vector<CompareMetric>& compare_metrics() { return eval::metrics(); }
 
 std::vector<CompareMean> compare_means(const std::vector<CompareRun>& runs,
                                        const std::vector<std::string>& pipelines) {

@@ -28,10 +28,7 @@ struct CompareRun {
 
 /// A metric of a run: title (CSV/JSON key, same as evaluate's report) and value (degrees for
 /// angles, NaN when not available).
-struct CompareMetric {
-  const char* title;
-  double (*value)(const TrialResult&);
-};
+using CompareMetric = eval::Metric;
 const std::vector<CompareMetric>& compare_metrics();
 
 /// Means of every metric over a set of runs (finite values only) and how many runs they cover.

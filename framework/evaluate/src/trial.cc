@@ -193,15 +193,10 @@ TrialResult evaluate_trial(const std::string& estimate_csv, const std::string& t
   return r;
 }
 
-namespace {
+namespace {}  // namespace
 
-struct Column {
-  const char* title;
-  double (*value)(const TrialResult&);
-};
-
-const std::vector<Column>& columns() {
-  static const std::vector<Column> c = {
+const std::vector<Metric>& metrics() {
+  static const std::vector<Metric> c = {
       {"incl RMSE", [](const TrialResult& r) { return kDeg * r.errors.inclination.rms(); }},
       {"head RMSE", [](const TrialResult& r) { return kDeg * r.errors.heading.rms(); }},
       {"total RMSE", [](const TrialResult& r) { return kDeg * r.errors.total.rms(); }},
@@ -219,6 +214,8 @@ const std::vector<Column>& columns() {
   };
   return c;
 }
+
+namespace {
 
 std::string number(double v, const char* format = "%.3f", const char* missing = "–") {
   if (!std::isfinite(v)) return missing;
@@ -246,19 +243,19 @@ double mean_of(const std::vector<TrialResult>& trials, double (*value)(const Tri
 std::string format_results(const std::vector<TrialResult>& trials) {
   std::string out = "| trial | samples |";
   std::string rule = "|---|---:|";
-  for (const Column& c : columns()) {
+  for (const Metric& c : metrics()) {
     out += std::string(" ") + c.title + " |";
     rule += "---:|";
   }
   out += "\n" + rule + "\n";
   for (const TrialResult& t : trials) {
     out += "| " + t.name + " | " + std::to_string(t.counted - t.missing_estimate) + " |";
-    for (const Column& c : columns()) out += " " + number(c.value(t)) + " |";
+    for (const Metric& c : metrics()) out += " " + number(c.value(t)) + " |";
     out += "\n";
   }
   if (trials.size() > 1) {
     out += "| **mean** (" + std::to_string(trials.size()) + " trials) | |";
-    for (const Column& c : columns()) out += " " + number(mean_of(trials, c.value)) + " |";
+    for (const Metric& c : metrics()) out += " " + number(mean_of(trials, c.value)) + " |";
     out += "\n";
   }
   return out;
@@ -266,16 +263,16 @@ std::string format_results(const std::vector<TrialResult>& trials) {
 
 std::string format_results_csv(const std::vector<TrialResult>& trials) {
   std::string out = "trial,samples,missing_estimate,unmatched_rows";
-  for (const Column& c : columns()) out += std::string(",") + c.title;
+  for (const Metric& c : metrics()) out += std::string(",") + c.title;
   out += "\n";
   for (const TrialResult& t : trials) {
     out += t.name + "," + std::to_string(t.counted - t.missing_estimate) + "," +
            std::to_string(t.missing_estimate) + "," + std::to_string(t.unmatched_rows);
-    for (const Column& c : columns()) out += "," + number(c.value(t), "%.9g", "");
+    for (const Metric& c : metrics()) out += "," + number(c.value(t), "%.9g", "");
     out += "\n";
   }
   out += "mean,,,";
-  for (const Column& c : columns()) out += "," + number(mean_of(trials, c.value), "%.9g", "");
+  for (const Metric& c : metrics()) out += "," + number(mean_of(trials, c.value), "%.9g", "");
   out += "\n";
   return out;
 }

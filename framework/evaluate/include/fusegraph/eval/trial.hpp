@@ -71,6 +71,14 @@ std::string format_results(const std::vector<TrialResult>& trials);
 /// The same as CSV (one row per trial, then `mean`).
 std::string format_results_csv(const std::vector<TrialResult>& trials);
 
+/// A reported metric of a trial: its title (table column, CSV/JSON key) and value (degrees for
+/// angles, NaN when not available). metrics() is the one list evaluate and compare report.
+struct Metric {
+  const char* title;
+  double (*value)(const TrialResult&);
+};
+const std::vector<Metric>& metrics();
+
 /// The recordings named by files and folders (a folder: its *.csv and *.csv.gz except truth and
 /// estimate files), sorted per folder. Throws if a name does not exist or nothing is found.
 std::vector<std::string> find_recordings(const std::vector<std::string>& data);
