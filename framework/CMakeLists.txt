@@ -7,6 +7,7 @@ add_library(framework SHARED
   src/yaml_tree.cc
   src/params.cc
   src/params_matrix.cc
+  src/params_nested.cc
   src/port.cc
   src/ports.cc
   src/registry.cc
@@ -15,7 +16,7 @@ add_library(framework SHARED
   src/graph_builder.cc
   src/csv_reader.cc
   src/csv_writer.cc
-  src/imu_calibration.cc src/imu_noise.cc src/strict_map.cc
+  src/imu_calibration.cc src/imu_noise.cc
 )
 add_library(fusegraph::framework ALIAS framework)
 set_target_properties(framework PROPERTIES OUTPUT_NAME fusegraph VERSION ${PROJECT_VERSION}

@@ -7,76 +7,68 @@
 #include <set>
 #include <sstream>
 
-#include "strict_map.hpp"
+#include "fusegraph/params.hpp"
+#include "yaml_emit.hpp"
 
 namespace fusegraph {
 namespace {
 
-using detail::StrictMap;
 using detail::yaml_number;
 using detail::yaml_quote;
 
-void check_format(const StrictMap& root, const char* format, int version) {
-  const std::string f = root.text("format");
+void check_format(const Params& root, const char* format, int version) {
+  const std::string f = root.required_text("format", "file format name");
   if (f != format) {
     root.fail("format", "expected '" + std::string(format) + "', got '" + f + "'");
   }
-  const long v = root.integer("version");
+  const long v = root.required_integer("version", "file format version");
   if (v != version) {
     root.fail("version", "unsupported version " + std::to_string(v) + " (this build reads " +
                              std::to_string(version) + ")");
   }
 }
 
-double nonnegative(const StrictMap& m, std::string_view key) {
-  const std::optional<double> v = m.optional_number(key);
-  if (v && *v < 0.0) m.fail(key, "must be >= 0");
-  return v.value_or(0.0);
+double nonnegative(const Params& m, std::string_view key, std::string_view description) {
+  return m.optional_number(key, description, Check::nonnegative()).value_or(0.0);
 }
 
-ImuChannelCalibration parse_channel(const ConfigPtr& node, const std::string& scope) {
-  const StrictMap m(node, scope);
+ImuChannelCalibration parse_channel(const Params& m) {
   ImuChannelCalibration c;
-  c.name = m.text("name");
+  c.name = m.required_text("name", "raw column name");
   if (c.name.empty()) m.fail("name", "must not be empty");
-  const long axis = m.integer("axis");
-  if (axis < 0 || axis > 2) m.fail("axis", "must be 0, 1 or 2 (body x, y, z)");
-  c.axis = static_cast<int>(axis);
-  c.gain = m.number("gain");
+  c.axis = static_cast<int>(m.required_integer("axis", "body axis measured (0, 1, 2)"));
+  if (c.axis < 0 || c.axis > 2) m.fail("axis", "must be 0, 1 or 2 (body x, y, z)");
+  c.gain = m.required_number("gain", "k: raw units per physical unit");
   if (!(c.gain > 0.0)) m.fail("gain", "must be > 0 (a flipped axis goes into the misalignment)");
-  c.gain_std = nonnegative(m, "gain_std");
-  c.offset = m.number("offset");
-  c.offset_std = nonnegative(m, "offset_std");
-  c.thermal = m.optional_number("thermal").value_or(0.0);
-  c.thermal_std = nonnegative(m, "thermal_std");
-  c.thermal_identified = m.boolean("thermal_identified", false);
-  c.noise_std = nonnegative(m, "noise_std");
-  m.finish();
+  c.gain_std = nonnegative(m, "gain_std", "standard deviation of the gain");
+  c.offset = m.required_number("offset", "α: raw value at zero input");
+  c.offset_std = nonnegative(m, "offset_std", "standard deviation of the offset");
+  c.thermal = m.optional_number("thermal", "β: raw units per °C").value_or(0.0);
+  c.thermal_std = nonnegative(m, "thermal_std", "standard deviation of β");
+  c.thermal_identified = m.boolean("thermal_identified", false, "β was estimated, not assumed");
+  c.noise_std = nonnegative(m, "noise_std", "white noise per sample, raw units");
   return c;
 }
 
-ImuSensorCalibration parse_sensor(const StrictMap& m) {
+ImuSensorCalibration parse_sensor(const Params& m) {
   ImuSensorCalibration s;
-  s.unit = m.text("unit");
+  s.unit = m.required_text("unit", "physical unit of the calibrated values");
   std::set<std::string> names;
   bool axis_seen[3] = {false, false, false};
-  for (const auto& [node, scope] : m.list("channels")) {
-    ImuChannelCalibration c = parse_channel(node, scope);
-    if (!names.insert(c.name).second) {
-      throw ConfigError(node->where, scope + ".name", "duplicate channel name '" + c.name + "'");
-    }
+  for (const Params& channel : m.maps("channels", "one entry per raw channel", 1)) {
+    ImuChannelCalibration c = parse_channel(channel);
+    if (!names.insert(c.name).second)
+      channel.fail("name", "duplicate channel name '" + c.name + "'");
     axis_seen[c.axis] = true;
     s.channels.push_back(std::move(c));
   }
   for (int a = 0; a < 3; ++a) {
     if (!axis_seen[a]) m.fail("channels", "no channel measures body axis " + std::to_string(a));
   }
-  if (const auto t = m.matrix3("misalignment")) {
-    if (std::fabs(t->determinant()) < 1e-6) m.fail("misalignment", "must be invertible");
-    s.misalignment = *t;
-  }
-  s.residual_rms = nonnegative(m, "residual_rms");
-  m.finish();
+  s.misalignment = m.matrix("misalignment", "T: x_body = T x_axes", {.rows = 3, .cols = 3},
+                            Eigen::MatrixXd(Eigen::Matrix3d::Identity()));
+  if (std::fabs(s.misalignment.determinant()) < 1e-6) m.fail("misalignment", "must be invertible");
+  s.residual_rms = nonnegative(m, "residual_rms", "fit residual, physical unit");
   return s;
 }
 
@@ -105,32 +97,30 @@ void write_sensor(std::ostringstream& o, const char* key, const ImuSensorCalibra
 }  // namespace
 
 ImuCalibration parse_imu_calibration(const ConfigPtr& root_node) {
-  const StrictMap root(root_node, "");
+  const Params root(root_node, "", "");
   check_format(root, kImuCalibrationFormat, kImuCalibrationVersion);
   ImuCalibration cal;
-  cal.imu = root.text("imu");
-  cal.sources = root.texts("source");
-  cal.created = root.optional_text("created");
+  cal.imu = root.required_text("imu", "IMU name");
+  cal.sources = root.texts("source", {}, "input files the calibration came from");
+  cal.created = root.text("created", "", "ISO-8601 UTC time of writing");
   if (root.has("temperature")) {
-    const StrictMap t = root.child("temperature");
-    cal.temperature_reference = t.optional_number("reference").value_or(25.0);
-    cal.temperature_min = t.optional_number("min");
-    cal.temperature_max = t.optional_number("max");
+    const Params t = root.child("temperature", "temperature reference and range seen");
+    cal.temperature_reference = t.number("reference", 25.0, "T_ref", {}, "°C");
+    cal.temperature_min = t.optional_number("min", "lowest temperature seen", {}, "°C");
+    cal.temperature_max = t.optional_number("max", "highest temperature seen", {}, "°C");
     if (cal.temperature_min && cal.temperature_max && *cal.temperature_min > *cal.temperature_max) {
       t.fail("min", "must be <= max");
     }
-    t.finish();
   }
-  root.allow("temperature");
-  if (root.has("accelerometer")) cal.accelerometer = parse_sensor(root.child("accelerometer"));
-  if (root.has("gyroscope")) cal.gyroscope = parse_sensor(root.child("gyroscope"));
-  root.allow("accelerometer");
-  root.allow("gyroscope");
+  if (root.has("accelerometer")) {
+    cal.accelerometer = parse_sensor(root.child("accelerometer", "accelerometer model"));
+  }
+  if (root.has("gyroscope")) cal.gyroscope = parse_sensor(root.child("gyroscope", "gyro model"));
   if (!cal.accelerometer.present() && !cal.gyroscope.present()) {
     throw ConfigError(root.where(), "accelerometer",
                       "missing required key: at least one of accelerometer, gyroscope");
   }
-  root.finish();
+  root.check_all_used();
   return cal;
 }
 

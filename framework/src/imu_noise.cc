@@ -10,68 +10,61 @@
 #include <stdexcept>
 
 #include "fusegraph/imu_calibration.hpp"
-#include "strict_map.hpp"
+#include "fusegraph/params.hpp"
+#include "yaml_emit.hpp"
 
 namespace fusegraph {
 namespace {
 
-using detail::StrictMap;
 using detail::yaml_number;
 using detail::yaml_quote;
 
-double required_nonnegative(const StrictMap& m, std::string_view key) {
-  const double v = m.number(key);
-  if (v < 0.0) m.fail(key, "must be >= 0");
-  return v;
+double required_nonnegative(const Params& m, std::string_view key, std::string_view unit) {
+  return m.required_number(key, "Allan deviation fit", Check::nonnegative(), unit);
 }
 
 }  // namespace
 
 ImuNoise parse_imu_noise(const ConfigPtr& root_node) {
-  const StrictMap root(root_node, "");
-  const std::string f = root.text("format");
+  const Params root(root_node, "", "");
+  const std::string f = root.required_text("format", "file format name");
   if (f != kImuNoiseFormat) {
     root.fail("format", "expected '" + std::string(kImuNoiseFormat) + "', got '" + f + "'");
   }
-  const long v = root.integer("version");
+  const long v = root.required_integer("version", "file format version");
   if (v != kImuNoiseVersion) {
     root.fail("version", "unsupported version " + std::to_string(v) + " (this build reads " +
                              std::to_string(kImuNoiseVersion) + ")");
   }
   ImuNoise n;
-  n.imu = root.optional_text("imu");
-  n.sources = root.texts("source");
-  n.created = root.optional_text("created");
-  n.sample_rate = root.number("sample_rate");
-  if (!(n.sample_rate > 0.0)) root.fail("sample_rate", "must be > 0");
+  n.imu = root.text("imu", "", "IMU name");
+  n.sources = root.texts("source", {}, "input files the fit came from");
+  n.created = root.text("created", "", "ISO-8601 UTC time of writing");
+  n.sample_rate = root.required_number("sample_rate", "sample rate", Check::positive(), "Hz");
   if (root.has("accelerometer")) {
-    const StrictMap a = root.child("accelerometer");
+    const Params a = root.child("accelerometer", "accelerometer noise");
     ImuNoise::Accelerometer acc;
-    acc.white_noise_density = required_nonnegative(a, "white_noise_density");
-    acc.sigma_per_sample = required_nonnegative(a, "sigma_per_sample");
-    acc.bias_instability = required_nonnegative(a, "bias_instability");
-    acc.random_walk = required_nonnegative(a, "random_walk");
-    a.finish();
+    acc.white_noise_density = required_nonnegative(a, "white_noise_density", "m/s²/√Hz");
+    acc.sigma_per_sample = required_nonnegative(a, "sigma_per_sample", "m/s²");
+    acc.bias_instability = required_nonnegative(a, "bias_instability", "m/s²");
+    acc.random_walk = required_nonnegative(a, "random_walk", "m/s²/√s");
     n.accelerometer = acc;
   }
   if (root.has("gyroscope")) {
-    const StrictMap g = root.child("gyroscope");
+    const Params g = root.child("gyroscope", "gyroscope noise");
     ImuNoise::Gyroscope gyr;
-    gyr.white_noise_density = required_nonnegative(g, "white_noise_density");
-    gyr.sigma_per_sample = required_nonnegative(g, "sigma_per_sample");
-    gyr.bias_instability = required_nonnegative(g, "bias_instability");
-    gyr.rate_random_walk = required_nonnegative(g, "rate_random_walk");
-    gyr.drift_q = required_nonnegative(g, "drift_q");
-    g.finish();
+    gyr.white_noise_density = required_nonnegative(g, "white_noise_density", "rad/s/√Hz");
+    gyr.sigma_per_sample = required_nonnegative(g, "sigma_per_sample", "rad/s");
+    gyr.bias_instability = required_nonnegative(g, "bias_instability", "rad/s");
+    gyr.rate_random_walk = required_nonnegative(g, "rate_random_walk", "rad/s/√s");
+    gyr.drift_q = required_nonnegative(g, "drift_q", "(rad/s)²/s");
     n.gyroscope = gyr;
   }
-  root.allow("accelerometer");
-  root.allow("gyroscope");
   if (!n.accelerometer && !n.gyroscope) {
     throw ConfigError(root.where(), "accelerometer",
                       "missing required key: at least one of accelerometer, gyroscope");
   }
-  root.finish();
+  root.check_all_used();
   return n;
 }
 

@@ -172,6 +172,19 @@ double Params::required_number(std::string_view key, std::string_view descriptio
   return d;
 }
 
+static long as_integer(const Params& p, const ConfigPtr& v, std::string_view key) {
+  if (v->kind != ConfigNode::Kind::kScalar) {
+    p.fail(key, std::string("expected an integer, got ") + v->kind_name());
+  }
+  long out = 0;
+  const auto& s = v->scalar;
+  auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  if (v->quoted || ec != std::errc() || end != s.data() + s.size() || s.empty()) {
+    p.fail(key, "expected an integer, got \"" + s + "\"");
+  }
+  return out;
+}
+
 long Params::integer(std::string_view key, long def, std::string_view description, Check check,
                      std::string_view unit) const {
   record(state_->root, state_->doc_prefix,
@@ -179,15 +192,21 @@ long Params::integer(std::string_view key, long def, std::string_view descriptio
           std::string(description), false});
   auto v = find(key);
   if (!v) return def;
-  long out = 0;
-  if (v->kind != ConfigNode::Kind::kScalar) {
-    fail(key, std::string("expected an integer, got ") + v->kind_name());
+  const long out = as_integer(*this, v, key);
+  if (auto why = check.violation(static_cast<double>(out)); !why.empty()) fail(key, why);
+  return out;
+}
+
+long Params::required_integer(std::string_view key, std::string_view description, Check check,
+                              std::string_view unit) const {
+  record(state_->root, state_->doc_prefix,
+         {std::string(key), "integer", "", std::string(unit), std::string(description), true});
+  auto v = find(key);
+  if (!v) {
+    if (describing()) return 0;
+    fail(key, "required integer is missing");
   }
-  const auto& s = v->scalar;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  if (v->quoted || ec != std::errc() || p != s.data() + s.size() || s.empty()) {
-    fail(key, "expected an integer, got \"" + s + "\"");
-  }
+  const long out = as_integer(*this, v, key);
   if (auto why = check.violation(static_cast<double>(out)); !why.empty()) fail(key, why);
   return out;
 }
@@ -317,57 +336,6 @@ std::vector<std::string> Params::texts(std::string_view key, const std::vector<s
   std::vector<std::string> out;
   for (const auto& item : v->items) out.push_back(as_text(*this, item, key));
   return out;
-}
-
-Params Params::child(std::string_view key, std::string_view description) const {
-  record(state_->root, state_->doc_prefix,
-         {std::string(key), "map", "{}", "", std::string(description), false});
-  auto v = find(key);
-  auto st = std::make_shared<State>();
-  st->node = v;
-  st->scope = state_->scope + (state_->scope.empty() ? "" : ".") + std::string(key);
-  st->base_dir = state_->base_dir;
-  st->describing = state_->describing;
-  st->doc_prefix = state_->doc_prefix + std::string(key) + ".";
-  st->root = state_->root;
-  if (v && v->kind != ConfigNode::Kind::kMap) {
-    fail(key, std::string("expected a map, got ") + v->kind_name());
-  }
-  state_->children.push_back(st);
-  return Params(st);
-}
-
-std::vector<std::string> Params::keys() const {
-  std::vector<std::string> out;
-  if (!state_->node) return out;
-  for (const auto& [k, v] : state_->node->map) {
-    out.push_back(k);
-    if (std::find(state_->used.begin(), state_->used.end(), k) == state_->used.end()) {
-      state_->used.push_back(k);
-    }
-  }
-  return out;
-}
-
-void Params::check_all_used() const {
-  if (state_->node) {
-    for (const auto& [k, v] : state_->node->map) {
-      if (std::find(state_->used.begin(), state_->used.end(), k) == state_->used.end()) {
-        std::string known;
-        for (const auto& d : state_->root->docs) {
-          if (d.key.rfind(state_->doc_prefix, 0) == 0 &&
-              d.key.find('.', state_->doc_prefix.size()) == std::string::npos) {
-            known += (known.empty() ? "" : ", ") + d.key.substr(state_->doc_prefix.size());
-          }
-        }
-        throw ConfigError(
-            v->where, qualified(state_->scope, k),
-            "unknown parameter" + (known.empty() ? std::string(" (this node takes none)")
-                                                 : " (known: " + known + ")"));
-      }
-    }
-  }
-  for (const auto& c : state_->children) Params(c).check_all_used();
 }
 
 }  // namespace fusegraph

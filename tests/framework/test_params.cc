@@ -55,6 +55,47 @@ TEST(Params, NestedMapsAreCheckedToo) {
   expect_error([&] { p.check_all_used(); }, 3, "node.cols.b: unknown parameter");
 }
 
+TEST(Params, ListOfMapsGivesOneScopedParamsPerElement) {
+  Params p = params("ch:\n  - {name: a, gain: 2}\n  - name: b\n    gain: 4\n");
+  const std::vector<Params> ch = p.maps("ch", "channels", 1);
+  ASSERT_EQ(ch.size(), 2u);
+  EXPECT_EQ(ch[0].required_text("name", "n"), "a");
+  EXPECT_DOUBLE_EQ(ch[0].required_number("gain", "k"), 2.0);
+  EXPECT_EQ(ch[1].required_text("name", "n"), "b");
+  EXPECT_DOUBLE_EQ(ch[1].required_number("gain", "k"), 4.0);
+  EXPECT_NO_THROW(p.check_all_used());
+  // The element's own errors name its index and its line.
+  expect_error([&] { ch[1].fail("name", "duplicate"); }, 3, "node.ch[1].name: duplicate");
+  expect_error([&] { ch[1].required_number("offset", "α"); }, 3,
+               "node.ch[1].offset: required number is missing");
+}
+
+TEST(Params, ListOfMapsUnknownKeyInAnElementNamesItsLine) {
+  Params p = params("ch:\n  - {name: a}\n  - name: b\n    colour: red\n");
+  for (const Params& c : p.maps("ch", "channels")) c.required_text("name", "n");
+  expect_error([&] { p.check_all_used(); }, 4,
+               "node.ch[1].colour: unknown parameter (known: name)");
+}
+
+TEST(Params, ListOfMapsWrongTypesAndCounts) {
+  Params p = params("m: {a: 1}\ns: 3\nitem: [{a: 1}, 7]\nnone: []\nnull_list:\n");
+  expect_error([&] { p.maps("m", "x"); }, 1, "node.m: expected a list of maps, got a map");
+  expect_error([&] { p.maps("s", "x"); }, 2, "node.s: expected a list of maps, got a scalar");
+  expect_error([&] { p.maps("item", "x"); }, 3, "node.item[1]: expected a map, got a scalar");
+  EXPECT_TRUE(p.maps("none", "x").empty());
+  EXPECT_TRUE(p.maps("null_list", "x").empty());
+  EXPECT_TRUE(p.maps("absent", "x").empty());
+  expect_error([&] { p.maps("none", "x", 1); }, 4, "node.none: needs at least 1 entry, got 0");
+  expect_error([&] { p.maps("absent", "x", 2); }, 1, "node.absent: required list is missing");
+}
+
+TEST(Params, RequiredIntegerIsRequiredAndTyped) {
+  Params p = params("n: 3\nx: 3.5\n");
+  EXPECT_EQ(p.required_integer("n", "n", Check::positive()), 3);
+  expect_error([&] { p.required_integer("x", "x"); }, 2, "expected an integer, got \"3.5\"");
+  expect_error([&] { p.required_integer("y", "y"); }, 1, "node.y: required integer is missing");
+}
+
 TEST(Params, MatricesScalarsAndChecks) {
   Params p = params(
       "I: 2\nM: [[1, 2], [3, 4]]\nS: [[2, 1], [1, 2]]\nN: [[1, 2], [2, 1]]\nv: [1, 2, 3]\n"
@@ -92,6 +133,24 @@ TEST(Params, DescribeModeDocumentsEveryParameter) {
   EXPECT_EQ(p.docs()[0].default_value, "3");
   EXPECT_EQ(p.docs()[0].unit, "σ");
   EXPECT_TRUE(p.docs()[1].required);
+}
+
+TEST(Params, DescribeModeListsTheFieldsOfListElements) {
+  Params p = Params::describe();
+  const Params sensor = p.child("accel", "accelerometer");
+  const std::vector<Params> ch = sensor.maps("channels", "one per raw channel", 1);
+  ASSERT_EQ(ch.size(), 1u);  // one element, whose getters document the fields
+  EXPECT_TRUE(ch[0].describing());
+  EXPECT_EQ(ch[0].required_text("name", "column"), "");
+  EXPECT_DOUBLE_EQ(ch[0].number("gain", 1.5, "k", Check::positive()), 1.5);
+  std::vector<std::string> keys;
+  for (const ParamDoc& d : p.docs()) keys.push_back(d.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"accel", "accel.channels", "accel.channels[].name",
+                                            "accel.channels[].gain"}));
+  EXPECT_EQ(p.docs()[1].type, "list of maps");
+  EXPECT_TRUE(p.docs()[1].required);
+  EXPECT_TRUE(p.docs()[2].required);
+  EXPECT_EQ(p.docs()[3].default_value, "1.5");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -82,6 +83,8 @@ class Params {
                                         Check check = {}, std::string_view unit = "") const;
   long integer(std::string_view key, long def, std::string_view description, Check check = {},
                std::string_view unit = "") const;
+  long required_integer(std::string_view key, std::string_view description, Check check = {},
+                        std::string_view unit = "") const;
   bool boolean(std::string_view key, bool def, std::string_view description) const;
   std::string text(std::string_view key, std::string_view def, std::string_view description,
                    const std::vector<std::string>& choices = {}) const;
@@ -105,6 +108,12 @@ class Params {
   bool has(std::string_view key) const;
   /// Nested parameters (a map); empty Params if absent.
   Params child(std::string_view key, std::string_view description) const;
+  /// A list of maps (`channels: [{name: a, ...}, ...]`), one Params per element, scoped
+  /// "key[i]" in errors and checked by check_all_used like a child. Absent or null means an
+  /// empty list; fewer than `min_count` elements is an error at the key's line. In describe
+  /// mode it returns one empty element, so the element's getters are listed as "key[].field".
+  std::vector<Params> maps(std::string_view key, std::string_view description,
+                           std::size_t min_count = 0) const;
   /// The keys of this map, in file order (for free-form maps such as column mappings). Reading
   /// the keys marks them as used.
   std::vector<std::string> keys() const;
