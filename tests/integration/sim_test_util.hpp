@@ -5,7 +5,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "fusegraph/sim/scenario.hpp"
@@ -46,6 +48,35 @@ inline Scenario noiseless_walk(double duration) {
   s.errors.gyro_bias_random_walk = 0.0;
   s.errors.gyro_bias_thermal.setZero();
   return s;
+}
+
+/// The fusegraph executable of the build tree.
+inline std::string fusegraph_cli() { return std::string(FUSEGRAPH_BINARY_DIR) + "/bin/fusegraph"; }
+
+/// A shipped file of the repository, e.g. source_file("configs/experiments/hybrid.yaml").
+inline std::string source_file(const std::string& relative) {
+  return std::string(FUSEGRAPH_SOURCE_DIR) + "/" + relative;
+}
+
+/// Runs `fusegraph <arguments>` with its standard output discarded; returns the exit status
+/// (0 = success; a shell's status otherwise, never 0 on failure).
+inline int run_fusegraph(const std::string& arguments) {
+  const std::string command = fusegraph_cli() + " " + arguments + " > /dev/null";
+  return std::system(command.c_str());
+}
+
+/// Simulates configs/scenarios/<name>.yaml in the SI triad layout (gx..az, what the pipelines of
+/// configs/experiments read) into `out_dir`, after `edit` (e.g. a shorter duration, another
+/// name). Returns the written files (<scenario name>.csv, _truth.csv, _calibration.yaml).
+inline SimulationResult simulate_shipped_scenario(const std::string& name,
+                                                  const std::string& out_dir,
+                                                  const std::function<void(Scenario&)>& edit = {}) {
+  Scenario s = load_scenario(source_file("configs/scenarios/" + name + ".yaml"));
+  const double reference_temperature = s.channels.reference_temperature;
+  s.channels = ChannelModel::triad();
+  s.channels.reference_temperature = reference_temperature;
+  if (edit) edit(s);
+  return simulate_to_files(s, out_dir);
 }
 
 }  // namespace fusegraph::sim::testing
