@@ -15,6 +15,8 @@ add_library(framework SHARED
   src/graph.cc
   src/graph_builder.cc
   src/csv_reader.cc
+  src/csv_blocks.cc
+  src/csv_input.cc
   src/csv_writer.cc
   src/imu_calibration.cc src/imu_noise.cc
 )
@@ -25,7 +27,20 @@ target_include_directories(framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(framework PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ZLIB::ZLIB ${CMAKE_DL_LIBS})
+target_link_libraries(framework PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ZLIB::ZLIB Threads::Threads
+  ${CMAKE_DL_LIBS})
+# ISA-L (Debian libisal-dev) inflates gzip input ~3x faster than zlib; zlib is the fallback.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ISAL QUIET IMPORTED_TARGET libisal)
+endif()
+if(ISAL_FOUND)
+  target_link_libraries(framework PRIVATE PkgConfig::ISAL)
+  target_compile_definitions(framework PRIVATE FUSEGRAPH_HAVE_ISAL=1)
+else()
+  message(STATUS "fusegraph: libisal not found; gzip input is inflated by zlib (slower)")
+  target_compile_definitions(framework PRIVATE FUSEGRAPH_HAVE_ISAL=0)
+endif()
 target_compile_options(framework PRIVATE ${FUSEGRAPH_WARNINGS})
 target_compile_definitions(framework PRIVATE
   FUSEGRAPH_PLUGIN_SUBDIR="${FUSEGRAPH_PLUGIN_SUBDIR}"

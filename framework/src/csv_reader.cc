@@ -1,33 +1,30 @@
 // Streaming CSV reader (contract in fusegraph/csv.hpp).
 //
-// The file is read through zlib's gzread, which inflates gzip data and passes plain files through
-// unchanged, into one fixed buffer. A row is a line in that buffer; when the buffer holds no
-// complete line, the partial line is moved to the front and the rest refilled. Only the selected
-// columns are converted: short decimals by an exact fast path (parse_decimal_fast), the rest by
-// std::from_chars; neither allocates or depends on the locale, and both round correctly.
-#include <sys/stat.h>
-#include <zlib.h>
-
+// The file is read in blocks of complete lines (csv_blocks.hpp) through a ring of three: with
+// `read_ahead`, a second thread inflates, splits and parses up to two blocks ahead of the caller,
+// so decompression and number conversion run beside the pipeline that consumes the rows. The
+// caller takes rows, malformed-row errors and read errors from the blocks in file order, so the
+// messages and the point where they are thrown are those of a one-thread reader. Memory is the
+// three blocks (each `buffer_bytes` of text plus its parsed rows), whatever the file length.
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
-#include <cmath>
-#include <cstdint>
+#include <condition_variable>
 #include <cstring>
-#include <limits>
+#include <filesystem>
+#include <mutex>
+#include <thread>
 
+#include "csv_blocks.hpp"
 #include "csv_cell.hpp"
 #include "fusegraph/csv.hpp"
 
 namespace fusegraph {
 namespace {
 
-using csv_detail::find_char;
-using csv_detail::is_blank;
-using csv_detail::kMissing;
-using csv_detail::parse_cell;
-using csv_detail::trim;
-constexpr std::size_t kMaxQuotedCell = 40;  // longest cell text quoted in an error message
+using csv_detail::Block;
+using csv_detail::RowError;
+using csv_detail::RowFault;
+constexpr std::size_t kBlocks = 3;                        // one being consumed, two read ahead
+constexpr std::size_t kMaxBuffer = std::size_t{1} << 30;  // rows are located by 32-bit offsets
 
 std::string csv_error_message(const std::string& file, std::int64_t line, const std::string& column,
                               const std::string& detail) {
@@ -37,8 +34,6 @@ std::string csv_error_message(const std::string& file, std::int64_t line, const 
   if (!column.empty()) m += "column '" + column + "': ";
   return m + detail;
 }
-
-enum class RowError { kNone, kNotANumber, kOutOfRange, kCellCount, kBadQuote };
 
 }  // namespace
 
@@ -52,200 +47,156 @@ CsvError::CsvError(std::string file, std::int64_t line, std::string column, std:
 struct CsvReader::Impl {
   std::string path;
   CsvReadOptions opt;
-  gzFile gz = nullptr;
-  bool gz_compressed = false;
   double file_size = 0.0;
-
-  std::unique_ptr<char[]> buf;
-  std::size_t cap = 0;
-  std::size_t pos = 0;  // start of the unread part of buf
-  std::size_t len = 0;  // bytes held in buf
-  bool eof = false;
-  bool finished = false;
-  std::int64_t dropped_bytes = 0;   // uncompressed bytes moved out of buf before `pos`
-  std::int64_t compressed_pos = 0;  // gzoffset after the last refill
-
+  std::unique_ptr<csv_detail::BlockFiller> filler;
   std::vector<std::string> header;
-  std::vector<int> slot_of_column;                  // first selected slot, or -1
-  std::vector<std::pair<int, int>> repeated_slots;  // (from, to): a column selected twice
-  std::vector<double> values;
+  csv_detail::Selection sel;  // changed only while no read-ahead thread runs
 
-  std::int64_t line_no = 0;  // lines taken from the buffer so far
+  // The ring: blocks head, head+1, ... (mod kBlocks) are filled, `filled` of them; the caller
+  // reads the head block, the read-ahead thread fills the one after the filled ones.
+  std::vector<std::unique_ptr<Block>> ring;
+  std::mutex mutex;
+  std::condition_variable block_ready, block_free;
+  std::size_t head = 0;
+  std::size_t filled = 0;
+  bool stop = false;
+  std::thread worker;
+  bool started = false;
+
+  // The caller's position.
+  Block* block = nullptr;  // ring[head] while it is being read
+  std::size_t cursor = 0;  // next row of `block`
+  std::size_t next_fault = 0;
+  std::vector<double> held;  // the current row once its block has gone back to the ring
+  std::span<const double> current;
+  double done_bytes = 0.0;
+  bool finished = false;
   std::int64_t current_line = 0;
   std::int64_t rows = 0;
   std::int64_t skipped = 0;
   std::string first_skip;
 
-  // Where a row failed (filled only on failure).
-  int error_column = -1;
-  const char* error_cell_begin = nullptr;
-  const char* error_cell_end = nullptr;
+  ~Impl() { stop_worker(); }
 
-  ~Impl() {
-    if (gz != nullptr) gzclose(gz);
-  }
-
-  void refill() {
-    if (pos > 0) {
-      std::memmove(buf.get(), buf.get() + pos, len - pos);
-      dropped_bytes += static_cast<std::int64_t>(pos);
-      len -= pos;
-      pos = 0;
-    }
-    if (len == cap) {
-      throw CsvError(path, line_no + 1, "",
-                     "line longer than the read buffer (" + std::to_string(cap) + " bytes)");
-    }
-    const int n = gzread(gz, buf.get() + len, static_cast<unsigned>(cap - len));
-    if (n < 0) {
-      int code = 0;
-      const char* what = gzerror(gz, &code);
-      throw CsvError(path, line_no + 1, "",
-                     std::string("read error: ") + (code == Z_ERRNO ? std::strerror(errno) : what));
-    }
-    if (n == 0) {
-      // A gzip stream cut short reads as a plain end of file with Z_BUF_ERROR pending.
-      int code = Z_OK;
-      const char* what = gzerror(gz, &code);
-      if (gz_compressed && code != Z_OK) {
-        throw CsvError(path, line_no + 1, "",
-                       std::string("read error: truncated or corrupt gzip data (") + what + ")");
-      }
-      eof = true;
-    }
-    len += static_cast<std::size_t>(n);
-    compressed_pos = gzoffset(gz);
-  }
-
-  /// The next line [*b, *e) without its line end; false at the end of the file.
-  bool read_line(const char** b, const char** e) {
+  void work() {
     for (;;) {
-      const char* start = buf.get() + pos;
-      const char* nl = static_cast<const char*>(std::memchr(start, '\n', len - pos));
-      const char* end = nullptr;
-      if (nl != nullptr) {
-        end = nl;
-        pos = static_cast<std::size_t>(nl - buf.get()) + 1;
-      } else if (eof) {
-        if (pos == len) return false;
-        end = buf.get() + len;
-        pos = len;
-      } else {
-        refill();
-        continue;
+      Block* b = nullptr;
+      {
+        std::unique_lock lock(mutex);
+        block_free.wait(lock, [&] { return stop || filled < ring.size(); });
+        if (stop) return;
+        b = ring[(head + filled) % ring.size()].get();
       }
-      ++line_no;
-      if (end > start && end[-1] == '\r') --end;
-      *b = start;
-      *e = end;
-      return true;
+      fill_and_parse(*b);
+      {
+        std::lock_guard lock(mutex);
+        ++filled;
+      }
+      block_ready.notify_one();
+      if (b->last) return;
     }
   }
 
-  /// Splits off the cell starting at p: its content [*cb, *ce) (quotes removed) and the position
-  /// after it (the delimiter, or e). False for a malformed quoted cell.
-  bool split_cell(const char* p, const char* e, const char** cb, const char** ce,
-                  const char** after) const {
-    const char* s = p;
-    while (s < e && is_blank(*s)) ++s;
-    if (s < e && *s == '"') {
-      const char* q = s + 1;
-      for (;;) {
-        const char* quote = find_char(q, e, '"');
-        if (quote == nullptr) return false;
-        if (quote + 1 < e && quote[1] == '"') {
-          q = quote + 2;
-          continue;
-        }
-        *cb = s + 1;
-        *ce = quote;
-        const char* t = quote + 1;
-        while (t < e && is_blank(*t)) ++t;
-        if (t < e && *t != opt.delimiter) return false;
-        *after = t;
-        return true;
-      }
+  void fill_and_parse(Block& b) noexcept {
+    try {
+      filler->fill(b);
+      csv_detail::parse_rows(b, sel, 0);
+    } catch (...) {  // out of memory: reported to the caller like a read error
+      b.line.clear();
+      b.error = std::current_exception();
+      b.last = true;
     }
-    const char* d = find_char(p, e, opt.delimiter);
-    *cb = p;
-    *ce = d == nullptr ? e : d;
-    *after = *ce;
-    return true;
   }
 
-  RowError parse_row(const char* b, const char* e) {
-    const int ncols = static_cast<int>(header.size());
-    int col = 0;
-    const char* p = b;
-    for (;;) {
-      const char *cb, *ce, *after;
-      if (!split_cell(p, e, &cb, &ce, &after)) {
-        error_column = col < ncols ? col : -1;
-        error_cell_begin = p;
-        error_cell_end = e;
-        return RowError::kBadQuote;
-      }
-      if (col < ncols) {
-        const int slot = slot_of_column[col];
-        bool out_of_range = false;
-        if (slot >= 0 && !parse_cell(cb, ce, &values[slot], &out_of_range)) {
-          error_column = col;
-          error_cell_begin = cb;
-          error_cell_end = ce;
-          return out_of_range ? RowError::kOutOfRange : RowError::kNotANumber;
-        }
-      }
-      ++col;
-      if (after == e) break;
-      p = after + 1;
-    }
-    if (col != ncols) {
-      error_column = col;  // the number of cells found
-      return RowError::kCellCount;
-    }
-    for (const auto& [from, to] : repeated_slots) values[to] = values[from];
-    return RowError::kNone;
+  bool tail_is_last() const { return filled > 0 && ring[(head + filled - 1) % ring.size()]->last; }
+
+  void start_worker() {
+    if (opt.read_ahead && !tail_is_last()) worker = std::thread([this] { work(); });
   }
 
-  CsvError row_error(RowError what) const {
-    const auto cell = [&] {
-      std::string text(error_cell_begin, error_cell_end);
-      if (text.size() > kMaxQuotedCell) text = text.substr(0, kMaxQuotedCell) + "...";
-      return "\"" + text + "\"";
-    };
-    const std::string column = error_column >= 0 && what != RowError::kCellCount
-                                   ? header[static_cast<std::size_t>(error_column)]
+  void stop_worker() {
+    if (!worker.joinable()) return;
+    {
+      std::lock_guard lock(mutex);
+      stop = true;
+    }
+    block_free.notify_all();
+    worker.join();
+    stop = false;
+  }
+
+  /// Makes `block` the head block, waiting for the read-ahead thread (or filling it here).
+  void acquire() {
+    if (opt.read_ahead && worker.joinable()) {
+      std::unique_lock lock(mutex);
+      block_ready.wait(lock, [&] { return filled > 0; });
+    } else if (filled == 0) {
+      fill_and_parse(*ring[head]);
+      filled = 1;
+    }
+    block = ring[head].get();
+  }
+
+  /// Gives the head block back to the ring (keeping a copy of the current row).
+  void release() {
+    if (!current.empty() && current.data() != held.data()) {
+      held.assign(current.begin(), current.end());
+      current = held;
+    }
+    {
+      std::lock_guard lock(mutex);
+      head = (head + 1) % ring.size();
+      --filled;
+    }
+    block_free.notify_one();
+    block = nullptr;
+    cursor = 0;
+    next_fault = 0;
+  }
+
+  CsvError row_error(const RowFault& f, std::int64_t line) const {
+    const std::string cell = "\"" + f.cell + "\"";
+    const std::string column = f.column >= 0 && f.what != RowError::kCellCount
+                                   ? header[static_cast<std::size_t>(f.column)]
                                    : std::string();
-    switch (what) {
+    switch (f.what) {
       case RowError::kNotANumber:
-        return CsvError(path, current_line, column, "not a number: " + cell());
+        return CsvError(path, line, column, "not a number: " + cell);
       case RowError::kOutOfRange:
-        return CsvError(path, current_line, column, "number out of range: " + cell());
+        return CsvError(path, line, column, "number out of range: " + cell);
       case RowError::kBadQuote:
-        return CsvError(path, current_line, column, "malformed quoted cell: " + cell());
+        return CsvError(path, line, column, "malformed quoted cell: " + cell);
       case RowError::kCellCount:
       case RowError::kNone:
         break;
     }
-    return CsvError(path, current_line, "",
+    return CsvError(path, line, "",
                     "expected " + std::to_string(header.size()) +
-                        " cells (as in the header), found " + std::to_string(error_column));
+                        " cells (as in the header), found " + std::to_string(f.column));
   }
 
+  /// Reads blocks into ring[0] until one has a line: the header, which becomes row 0 (skipped).
   void read_header() {
-    const char *b, *e;
+    Block& b = *ring[0];
     do {
-      if (!read_line(&b, &e)) throw CsvError(path, 0, "", "empty file: no header row");
-      trim(b, e);
-    } while (b == e);
-    if (e - b >= 3 && std::memcmp(b, "\xEF\xBB\xBF", 3) == 0) b += 3;  // UTF-8 byte order mark
-    const char* p = b;
+      filler->fill(b);
+      if (b.rows() == 0 && b.error) std::rethrow_exception(b.error);
+    } while (b.rows() == 0 && !b.last);
+    if (b.rows() == 0) throw CsvError(path, 0, "", "empty file: no header row");
+    filled = 1;
+    cursor = 1;
+    block = &b;
+    const char* bb = b.text.get() + b.begin[0];
+    const char* e = b.text.get() + b.end[0];
+    csv_detail::trim(bb, e);
+    if (e - bb >= 3 && std::memcmp(bb, "\xEF\xBB\xBF", 3) == 0) bb += 3;  // UTF-8 byte order mark
+    const char* p = bb;
     for (;;) {
       const char *cb, *ce, *after;
-      if (!split_cell(p, e, &cb, &ce, &after)) {
-        throw CsvError(path, line_no, "", "malformed quoted name in the header");
+      if (!csv_detail::split_cell(p, e, opt.delimiter, &cb, &ce, &after)) {
+        throw CsvError(path, b.line[0], "", "malformed quoted name in the header");
       }
-      trim(cb, ce);
+      csv_detail::trim(cb, ce);
       std::string name;
       for (const char* c = cb; c < ce; ++c) {  // undo "" escapes inside quoted names
         name += *c;
@@ -263,20 +214,12 @@ CsvReader::CsvReader(const std::string& path, const CsvReadOptions& options)
   Impl& r = *impl_;
   r.path = path;
   r.opt = options;
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    throw CsvError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
-  }
-  if (S_ISDIR(st.st_mode)) throw CsvError(path, 0, "", "cannot open: is a folder, not a file");
-  r.file_size = static_cast<double>(st.st_size);
-  r.gz = gzopen(path.c_str(), "rb");
-  if (r.gz == nullptr) {
-    throw CsvError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
-  }
-  gzbuffer(r.gz, 128 * 1024);
-  r.gz_compressed = gzdirect(r.gz) == 0;
-  r.cap = std::max<std::size_t>(options.buffer_bytes, 64);
-  r.buf = std::make_unique<char[]>(r.cap);
+  auto source = csv_detail::open_byte_source(path);
+  std::error_code ec;
+  r.file_size = static_cast<double>(std::filesystem::file_size(path, ec));
+  const std::size_t capacity = std::clamp<std::size_t>(options.buffer_bytes, 64, kMaxBuffer);
+  r.filler = std::make_unique<csv_detail::BlockFiller>(path, std::move(source), capacity);
+  for (std::size_t i = 0; i < kBlocks; ++i) r.ring.push_back(std::make_unique<Block>(capacity));
   r.read_header();
   std::vector<int> all(r.header.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
@@ -316,29 +259,65 @@ int CsvReader::column(std::string_view name) const {
 void CsvReader::select(std::vector<int> columns) {
   Impl& r = *impl_;
   const int ncols = static_cast<int>(r.header.size());
-  r.slot_of_column.assign(r.header.size(), -1);
-  r.repeated_slots.clear();
-  for (std::size_t slot = 0; slot < columns.size(); ++slot) {
-    const int c = columns[slot];
+  for (const int c : columns) {
     if (c < 0 || c >= ncols) {
       throw std::out_of_range("CsvReader::select: column index " + std::to_string(c) +
                               " outside the header of " + r.path);
     }
-    if (r.slot_of_column[c] < 0) {
-      r.slot_of_column[c] = static_cast<int>(slot);
+  }
+  r.stop_worker();  // blocks read ahead are parsed again below with the new selection
+  csv_detail::Selection& sel = r.sel;
+  sel.columns = ncols;
+  sel.delimiter = r.opt.delimiter;
+  sel.width = columns.size();
+  sel.slot_of_column.assign(r.header.size(), -1);
+  sel.repeated_slots.clear();
+  for (std::size_t slot = 0; slot < columns.size(); ++slot) {
+    const auto c = static_cast<std::size_t>(columns[slot]);
+    if (sel.slot_of_column[c] < 0) {
+      sel.slot_of_column[c] = static_cast<int>(slot);
     } else {
-      r.repeated_slots.emplace_back(r.slot_of_column[c], static_cast<int>(slot));
+      sel.repeated_slots.emplace_back(sel.slot_of_column[c], static_cast<int>(slot));
     }
   }
-  r.values.assign(columns.size(), kMissing);
+  r.held.assign(columns.size(), csv_detail::kMissing);
+  r.current = r.held;
+  if (!r.started) return;
+  for (std::size_t k = 0; k < r.filled; ++k) {
+    Block& b = *r.ring[(r.head + k) % kBlocks];
+    csv_detail::parse_rows(b, sel, k == 0 && r.block != nullptr ? r.cursor : 0);
+  }
+  r.start_worker();
 }
 
 bool CsvReader::next() {
   Impl& r = *impl_;
   if (r.finished) return false;
+  if (!r.started) {  // the header's block is parsed here; the rest of the file ahead
+    r.started = true;
+    csv_detail::parse_rows(*r.block, r.sel, r.cursor);
+    r.start_worker();
+  }
   for (;;) {
-    const char *b, *e;
-    if (!r.read_line(&b, &e)) {
+    if (r.block == nullptr) r.acquire();
+    Block& b = *r.block;
+    if (r.cursor < b.rows()) {
+      const std::size_t i = r.cursor++;
+      r.current_line = b.line[i];
+      if (r.next_fault < b.faults.size() && b.faults[r.next_fault].row == i) {
+        CsvError bad = r.row_error(b.faults[r.next_fault++], b.line[i]);
+        if (!r.opt.skip_bad_rows) throw bad;
+        if (r.skipped++ == 0) r.first_skip = bad.what();
+        continue;
+      }
+      r.current = std::span<const double>(b.values.data() + i * r.sel.width, r.sel.width);
+      r.done_bytes = b.file_position;
+      if (!r.filler->compressed()) r.done_bytes = static_cast<double>(b.text_offset + b.end[i]);
+      ++r.rows;
+      return true;
+    }
+    if (b.error) std::rethrow_exception(b.error);  // again on every later call
+    if (b.last) {
       r.finished = true;
       if (r.rows == 0 && !r.opt.allow_empty) {
         if (r.skipped > 0) {
@@ -350,37 +329,22 @@ bool CsvReader::next() {
       }
       return false;
     }
-    const char* tb = b;
-    const char* te = e;
-    trim(tb, te);
-    if (tb == te) continue;  // blank line
-    r.current_line = r.line_no;
-    const RowError error = r.parse_row(b, e);
-    if (error == RowError::kNone) {
-      ++r.rows;
-      return true;
-    }
-    CsvError bad = r.row_error(error);
-    if (!r.opt.skip_bad_rows) throw bad;
-    if (r.skipped++ == 0) r.first_skip = bad.what();
+    r.release();
   }
 }
 
-std::span<const double> CsvReader::values() const { return impl_->values; }
+std::span<const double> CsvReader::values() const { return impl_->current; }
 std::int64_t CsvReader::line() const { return impl_->current_line; }
 std::int64_t CsvReader::rows() const { return impl_->rows; }
 std::int64_t CsvReader::skipped_rows() const { return impl_->skipped; }
 const std::string& CsvReader::first_skip_reason() const { return impl_->first_skip; }
-bool CsvReader::compressed() const { return impl_->gz_compressed; }
-std::size_t CsvReader::buffer_bytes() const { return impl_->cap; }
+bool CsvReader::compressed() const { return impl_->filler->compressed(); }
+std::size_t CsvReader::buffer_bytes() const { return impl_->filler->capacity(); }
 
 double CsvReader::progress() const {
   const Impl& r = *impl_;
   if (r.finished || r.file_size <= 0.0) return 1.0;
-  const double done = r.gz_compressed
-                          ? static_cast<double>(r.compressed_pos)
-                          : static_cast<double>(r.dropped_bytes) + static_cast<double>(r.pos);
-  return std::clamp(done / r.file_size, 0.0, 1.0);
+  return std::clamp(r.done_bytes / r.file_size, 0.0, 1.0);
 }
 
 }  // namespace fusegraph

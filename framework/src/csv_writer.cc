@@ -1,17 +1,26 @@
 // Atomic, buffered CSV writer (contract in fusegraph/csv.hpp).
 //
 // Rows are formatted with std::to_chars into one buffer, which goes to the temporary file with a
-// single write() (or gzwrite) when it fills. commit() flushes, fsyncs and renames the temporary
-// over the final path: readers see either the old file or the complete new one.
+// single write() (or gzwrite) when it fills. With `write_behind` (the default), write_row() only
+// copies the numbers into a block of rows; a second thread formats and writes full blocks (a
+// ring of three, so memory is fixed), and starts the kernel's write-back as it goes so that the
+// final fsync is short. An I/O error on that thread is kept and thrown by the next write_row()
+// or by commit(). commit() drains the thread, flushes, fsyncs and renames the temporary over the
+// final path: readers see either the old file or the complete new one.
 #include <fcntl.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <exception>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
 #include "fusegraph/csv.hpp"
 
@@ -19,6 +28,9 @@ namespace fusegraph {
 namespace {
 
 constexpr std::size_t kMaxCellChars = 32;  // "-1.2345678901234567e-308" and a delimiter
+constexpr std::size_t kRowBlocks = 3;      // one being filled, one queued, one being written
+constexpr std::size_t kBlockValues = std::size_t{1} << 13;       // doubles per block (64 KiB)
+constexpr std::int64_t kWritebackBytes = std::int64_t{8} << 20;  // start write-back this often
 
 bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() &&
@@ -51,7 +63,22 @@ struct CsvWriter::Impl {
   std::size_t cap = 0;
   std::size_t len = 0;
   std::int64_t rows = 0;
+  std::int64_t written_back = 0;  // file bytes whose write-back was started
   bool committed = false;
+
+  // Write-behind: blocks head, head+1, ... (mod kRowBlocks) are queued, `queued` of them; the
+  // caller fills block (head + queued), the writer thread formats the head block.
+  std::vector<std::vector<double>> blocks;
+  std::size_t block_rows = 0;  // rows per block
+  std::size_t filling = 0;     // rows in the caller's block
+  std::mutex mutex;
+  std::condition_variable block_queued, block_done;
+  std::size_t head = 0;
+  std::size_t queued = 0;
+  bool closing = false;        // no more blocks: write what is queued, then end
+  bool abandon = false;        // stop at once (no commit)
+  std::exception_ptr failure;  // the writer thread's error
+  std::thread writer;
 
   [[noreturn]] void fail(const std::string& what, int err) const {
     throw CsvError(path, 0, "", what + ": " + std::strerror(err));
@@ -82,6 +109,16 @@ struct CsvWriter::Impl {
       }
     }
     len = 0;
+    start_writeback();
+  }
+
+  /// Asks the kernel to start writing what is in the file so far (it does not wait), so that
+  /// commit()'s fsync has little left to do. Only a hint: errors are left to fsync.
+  void start_writeback() {
+    const off_t end = ::lseek(fd, 0, SEEK_CUR);  // gzip writes through a dup: same offset
+    if (end < 0 || end - written_back < kWritebackBytes) return;
+    ::sync_file_range(fd, written_back, end - written_back, SYNC_FILE_RANGE_WRITE);
+    written_back = end;
   }
 
   void put(std::string_view text) {
@@ -97,8 +134,97 @@ struct CsvWriter::Impl {
     len += text.size();
   }
 
-  /// Closes the temporary; with `keep` false also deletes it. Never throws.
+  /// Formats rows of `columns` values into the buffer, writing it out when full.
+  void format(const double* values, std::size_t n_rows) {
+    for (std::size_t r = 0; r < n_rows; ++r, values += columns) {
+      if (cap - len < columns * kMaxCellChars + 1) flush();
+      char* p = buf.get() + len;
+      char* const end = buf.get() + cap;
+      for (std::size_t i = 0; i < columns; ++i) {
+        if (i > 0) *p++ = opt.delimiter;
+        const double v = values[i];
+        if (std::isnan(v)) continue;  // missing: empty cell
+        const auto result =
+            opt.precision == 0
+                ? std::to_chars(p, end, v)
+                : std::to_chars(p, end, v, std::chars_format::general, opt.precision);
+        p = result.ptr;
+      }
+      *p++ = '\n';
+      len = static_cast<std::size_t>(p - buf.get());
+    }
+  }
+
+  void write_blocks() {
+    for (;;) {
+      std::size_t index = 0;
+      {
+        std::unique_lock lock(mutex);
+        block_queued.wait(lock, [&] { return abandon || queued > 0 || closing; });
+        if (abandon || queued == 0) return;  // closing with nothing queued: done
+        index = head;
+      }
+      const std::vector<double>& b = blocks[index];
+      try {
+        format(b.data(), b.size() / columns);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        failure = std::current_exception();
+        queued = 0;
+        block_done.notify_all();
+        return;
+      }
+      {
+        std::lock_guard lock(mutex);
+        head = (head + 1) % kRowBlocks;
+        --queued;
+      }
+      block_done.notify_one();
+    }
+  }
+
+  /// Hands the caller's block to the writer thread and waits for a free one. Throws the writer
+  /// thread's error, if it had one.
+  void queue_block() {
+    std::unique_lock lock(mutex);
+    if (failure) std::rethrow_exception(failure);
+    blocks[(head + queued) % kRowBlocks].resize(filling * columns);
+    ++queued;
+    block_queued.notify_one();
+    block_done.wait(lock, [&] { return queued < kRowBlocks || failure; });
+    if (failure) std::rethrow_exception(failure);
+    filling = 0;
+    std::vector<double>& next = blocks[(head + queued) % kRowBlocks];
+    next.resize(block_rows * columns);
+  }
+
+  /// Queues the last rows and waits for the writer thread to write everything. Throws its
+  /// error, if it had one.
+  void drain() {
+    if (!writer.joinable()) return;
+    if (filling > 0) queue_block();
+    {
+      std::lock_guard lock(mutex);
+      closing = true;
+    }
+    block_queued.notify_one();
+    writer.join();
+    if (failure) std::rethrow_exception(failure);
+  }
+
+  void stop_writer() noexcept {
+    if (!writer.joinable()) return;
+    {
+      std::lock_guard lock(mutex);
+      abandon = true;
+    }
+    block_queued.notify_one();
+    writer.join();
+  }
+
+  /// Closes the temporary and deletes it. Never throws.
   void discard() noexcept {
+    stop_writer();
     if (gz != nullptr) {
       gzclose(gz);
       gz = nullptr;
@@ -171,6 +297,12 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
   }
   line += '\n';
   w.put(line);
+  if (options.write_behind) {
+    w.block_rows = std::max<std::size_t>(1, kBlockValues / w.columns);
+    w.blocks.resize(kRowBlocks);
+    w.blocks[0].resize(w.block_rows * w.columns);
+    w.writer = std::thread([&w] { w.write_blocks(); });
+  }
 }
 
 CsvWriter::~CsvWriter() = default;
@@ -185,20 +317,15 @@ void CsvWriter::write_row(std::span<const double> values) {
                                 " values for " + std::to_string(w.columns) + " columns (" + w.path +
                                 ")");
   }
-  if (w.cap - w.len < w.columns * kMaxCellChars + 1) w.flush();
-  char* p = w.buf.get() + w.len;
-  char* const end = w.buf.get() + w.cap;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) *p++ = w.opt.delimiter;
-    const double v = values[i];
-    if (std::isnan(v)) continue;  // missing: empty cell
-    const auto result = w.opt.precision == 0
-                            ? std::to_chars(p, end, v)
-                            : std::to_chars(p, end, v, std::chars_format::general, w.opt.precision);
-    p = result.ptr;
+  if (!w.writer.joinable()) {
+    w.format(values.data(), 1);
+  } else {
+    if (w.filling == w.block_rows) w.queue_block();
+    std::copy(values.begin(), values.end(),
+              w.blocks[(w.head + w.queued) % kRowBlocks].begin() +
+                  static_cast<std::ptrdiff_t>(w.filling * w.columns));
+    ++w.filling;
   }
-  *p++ = '\n';
-  w.len = static_cast<std::size_t>(p - w.buf.get());
   ++w.rows;
 }
 
@@ -206,6 +333,7 @@ void CsvWriter::commit() {
   Impl& w = *impl_;
   if (w.committed) throw CsvError(w.path, 0, "", "committed twice");
   try {
+    w.drain();
     w.flush();
     if (w.gz != nullptr) {
       const int rc = gzclose(w.gz);

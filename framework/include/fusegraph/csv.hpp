@@ -1,9 +1,11 @@
 // Streaming CSV input and output (DESIGN "Data in and out").
 //
-// CsvReader reads a CSV file, plain or gzip-compressed (.csv.gz; zlib detects the format from the
-// content, so the name does not matter), with a header row. It streams: memory is one fixed read
-// buffer (`CsvReadOptions::buffer_bytes`) whatever the file length, and only the selected columns
-// are parsed.
+// CsvReader reads a CSV file, plain or gzip-compressed (.csv.gz; detected from the content, so the
+// name does not matter; inflated by ISA-L when built with it, else zlib), with a header row. It
+// streams: memory is three blocks of `CsvReadOptions::buffer_bytes` text and their parsed rows,
+// whatever the file length, and only the selected columns are parsed. By default a second thread
+// reads, inflates and parses ahead (`read_ahead`); rows and errors come out of next() in file
+// order either way.
 //
 //   fusegraph::CsvReader in("data/walk.csv");
 //   in.select({in.column("t"), in.column("ax")});
@@ -31,9 +33,11 @@
 // name is untouched until the commit replaces it atomically). Missing parent folders are created.
 // Numbers are written in the shortest form that reads back to the same double (std::to_chars),
 // or with a fixed number of significant digits; NaN is written as an empty cell. A path ending in
-// ".gz" is written gzip-compressed. Output goes through one large buffer (few system calls).
+// ".gz" is written gzip-compressed. Output goes through one large buffer (few system calls); by
+// default a second thread formats and writes it (`write_behind`), so write_row() only copies.
 //
-// Neither class allocates per row; both are move-only. zlib stays out of this header.
+// Neither class allocates per row; both are move-only; their threads end with them (or at
+// commit()). zlib and ISA-L stay out of this header.
 #pragma once
 
 #include <cstddef>
@@ -73,6 +77,9 @@ struct CsvReadOptions {
   /// The fixed read buffer; also the longest line accepted. At least 64 bytes.
   std::size_t buffer_bytes = std::size_t{256} * 1024;
   char delimiter = ',';
+  /// Decompress, split and parse on a second thread, up to two buffers ahead of next(). Errors
+  /// still surface from next() at the row where they are, with the same messages.
+  bool read_ahead = true;
 };
 
 class CsvReader {
@@ -131,6 +138,9 @@ struct CsvWriteOptions {
   /// only a little better at higher levels, at several times the cost.
   int gzip_level = 1;
   char delimiter = ',';
+  /// Format and write on a second thread (write_row() then only copies the numbers). An I/O
+  /// error there is thrown by a later write_row() or by commit().
+  bool write_behind = true;
 };
 
 class CsvWriter {
@@ -145,7 +155,8 @@ class CsvWriter {
   CsvWriter& operator=(CsvWriter&&) noexcept;
 
   /// Writes one row; values.size() must equal the header's size (else std::invalid_argument).
-  /// NaN → empty cell. Throws CsvError on an I/O failure (disk full) and after commit().
+  /// NaN → empty cell. Throws CsvError after commit(), and on an I/O failure (disk full): with
+  /// write_behind, from a later write_row() than the one whose row hit it, or from commit().
   void write_row(std::span<const double> values);
   /// Flushes, closes, syncs and renames the temporary over the final path. Throws CsvError on
   /// failure (the temporary is then deleted). Calling it twice is an error.
