@@ -86,14 +86,8 @@ TEST(SimClaimsMore, C2HybridCovarianceSawToothAndNisAgainstTheStandardKf) {
   const double hybrid_s_spread = spread(h, "S.00", "S.11");
   std::printf(
       "C2 mean NIS at updates: hybrid %.3f (true quasi-static %.3f, dynamic %.2f), standard KF "
-      "%.2f (quasi-static %.3f, dynamic %.2f)\n"
-      "C2 hybrid gaps %zu: trace P growth median %.4f min %.4f, trace S growth median %.5f min "
-      "%.5f; relative spread of trace S: hybrid %.3e, KF %.3e; KF trace P %.3e\n",
-      hybrid.nis.mean(), hybrid_nis_qs, hybrid_nis_dyn, kf.nis.mean(), kf_nis_qs, kf_nis_dyn,
-      p_growth.size(), median(p_growth), *std::min_element(p_growth.begin(), p_growth.end()),
-      median(s_growth), *std::min_element(s_growth.begin(), s_growth.end()), hybrid_s_spread,
-      kf_s_spread, kf_p_spread);
-
+      "%.2f (quasi-static %.3f, dynamic %.2f)\n",
+      hybrid.nis.mean(), hybrid_nis_qs, hybrid_nis_dyn, kf.nis.mean(), kf_nis_qs, kf_nis_dyn);
   // Measured 631.9 vs 7.67 (82×); asked: 20×.
   EXPECT_GT(kf.nis.mean(), 20.0 * hybrid.nis.mean());
   // B2's NIS ≫ 2 during dynamics: measured 903 (3.59 when quasi-static); asked > 100 and > 20×.
@@ -104,10 +98,17 @@ TEST(SimClaimsMore, C2HybridCovarianceSawToothAndNisAgainstTheStandardKf) {
   // comes from the false accepts at the onset of dynamics (measured 58.9 there).
   EXPECT_GT(hybrid_nis_qs, 0.4);
   EXPECT_LT(hybrid_nis_qs, 2.0);
+
+  ASSERT_GT(p_growth.size(), 200u);  // measured 313 gaps
+  std::printf(
+      "C2 hybrid gaps %zu: trace P growth median %.4f min %.4f, trace S growth median %.5f min "
+      "%.5f; relative spread of trace S: hybrid %.3e, KF %.3e; KF trace P %.3e\n",
+      p_growth.size(), median(p_growth), *std::min_element(p_growth.begin(), p_growth.end()),
+      median(s_growth), *std::min_element(s_growth.begin(), s_growth.end()), hybrid_s_spread,
+      kf_s_spread, kf_p_spread);
   // Saw-tooth: trace P_θ grows in every gap (measured 313 gaps, min ×1.043, median ×1.272);
   // asked: every gap > ×1.01, median > ×1.15. S grows too, but only by ~0.4 % (median ×1.0039,
   // min ×1.00096): R_θ ≈ 1e-4 rad² per axis dominates it; asked: every gap grows.
-  ASSERT_GT(p_growth.size(), 200u);
   EXPECT_GT(*std::min_element(p_growth.begin(), p_growth.end()), 1.01);
   EXPECT_GT(median(p_growth), 1.15);
   EXPECT_GT(*std::min_element(s_growth.begin(), s_growth.end()), 1.0);
