@@ -65,9 +65,11 @@ const std::string& input(bool full_precision, bool gzip) {
 
 void read_file(benchmark::State& state, bool full_precision, bool gzip) {
   const std::string& path = input(full_precision, gzip);
+  fusegraph::CsvReadOptions options;
+  options.read_ahead = state.range(0) != 0;
   double checksum = 0.0;
   for (auto _ : state) {
-    fusegraph::CsvReader r(path);
+    fusegraph::CsvReader r(path, options);
     while (r.next()) checksum += r.value(kColumns - 1);
     benchmark::DoNotOptimize(checksum);
   }
@@ -87,10 +89,14 @@ void BM_CsvReadBroadTrialGzip(benchmark::State& state) {
     state.SkipWithError(("real data not found: " + path).c_str());
     return;
   }
+  fusegraph::CsvReadOptions options;
+  options.read_ahead = state.range(0) != 0;
   std::int64_t rows = 0;
   double checksum = 0.0;
   for (auto _ : state) {
-    fusegraph::CsvReader r(path);
+    fusegraph::CsvReader r(path, options);
+    r.select({r.column("t"), r.column("gx"), r.column("gy"), r.column("gz"), r.column("ax"),
+              r.column("ay"), r.column("az")});  // what the BROAD configs read
     while (r.next()) checksum += r.value(4);
     rows += r.rows();
     benchmark::DoNotOptimize(checksum);
@@ -107,8 +113,10 @@ void BM_CsvWrite15Columns(benchmark::State& state) {
   std::mt19937_64 rng(2);
   std::vector<std::vector<double>> rows;
   for (int i = 0; i < 1000; ++i) rows.push_back(row(i, rng, true));
+  fusegraph::CsvWriteOptions options;
+  options.write_behind = state.range(1) != 0;
   for (auto _ : state) {
-    fusegraph::CsvWriter w(path, header());
+    fusegraph::CsvWriter w(path, header(), options);
     for (int i = 0; i < kRows; ++i) w.write_row(rows[i % rows.size()]);
     w.commit();
   }
@@ -163,12 +171,37 @@ void BM_GraphCsvSourceToSink(benchmark::State& s) { graph_run(s, true); }
 
 }  // namespace
 
-BENCHMARK(BM_GraphCsvSource)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GraphCsvSourceToSink)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CsvRead15Columns)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CsvRead15ColumnsGzip)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CsvRead15ColumnsFullPrecision)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CsvReadBroadTrialGzip)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CsvWrite15Columns)->Arg(0)->Arg(1)->ArgName("gzip")->Unit(benchmark::kMillisecond);
+// Wall-clock time (UseRealTime): with read_ahead / write_behind the work is on a second thread.
+BENCHMARK(BM_GraphCsvSource)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GraphCsvSourceToSink)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CsvRead15Columns)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("read_ahead")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_CsvRead15ColumnsGzip)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("read_ahead")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_CsvRead15ColumnsFullPrecision)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("read_ahead")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_CsvReadBroadTrialGzip)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("read_ahead")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_CsvWrite15Columns)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"gzip", "write_behind"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -17,7 +17,8 @@
 //
 // Output is atomic: rows go to "<path>.tmp.<pid>", which finish() renames to `path`; a run that
 // fails (or never reaches finish) leaves no file under `path` and an existing one untouched.
-// Missing parent folders are created. Writing allocates nothing per row (one 1 MiB buffer).
+// Missing parent folders are created. Writing allocates nothing per row (one 1 MiB buffer and
+// three blocks of rows, formatted and written by a second thread: csv.hpp, write_behind).
 #pragma once
 
 #include <Eigen/Core>
