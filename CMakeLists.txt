@@ -59,6 +59,9 @@ foreach(_lib simulate evaluate)
 endforeach()
 add_subdirectory(framework/cli)
 
+if(FUSEGRAPH_BUILD_TESTS OR FUSEGRAPH_BUILD_BENCH)
+  add_subdirectory(tests/support)  # fusegraph_test_support: scaffolding of tests and bench
+endif()
 if(FUSEGRAPH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -15,6 +15,7 @@
 #include "fusegraph/foaw.hpp"
 #include "fusegraph/graph.hpp"
 #include "fusegraph/plugin.hpp"
+#include "fusegraph_bench_support.hpp"
 
 namespace {
 
@@ -132,15 +133,6 @@ void BM_HybridEstimator(benchmark::State& state) {
 }
 BENCHMARK(BM_HybridEstimator)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"variant", "euler"});
 
-Registry& registry() {
-  static Registry r = [] {
-    Registry reg;
-    reg.add_static(detail::local_manifest());
-    return reg;
-  }();
-  return r;
-}
-
 const char* kSourceYaml = "  imu: {type: bench_memory_imu, params: {samples: SAMPLES}}\n";
 
 std::string pipeline(int variant) {
@@ -150,36 +142,15 @@ std::string pipeline(int variant) {
     case 0:  // the source alone (graph + source overhead)
       y += "connections: []\n";
       break;
-    case 1:  // the seed's hybrid pipeline: gravity monitor, adaptive window (N = 100), hybrid
-      y += R"(  monitor: {type: gravity_monitor}
-  window: {type: adaptive_window, params: {N: 100}}
-  hybrid: {type: hybrid_filter, params: {internal_window: false}}
-connections:
-  - imu.accel -> monitor.accel
-  - imu.gyro -> monitor.gyro
-  - imu.accel -> window.accel
-  - monitor.qri -> window.qri
-  - imu.gyro -> hybrid.gyro
-  - imu.accel -> hybrid.accel
-  - monitor.qri -> hybrid.qri
-  - monitor.gamma_f -> hybrid.gamma_f
-  - window.gamma_aew -> hybrid.gamma_aew
-  - window.window -> hybrid.window
-  - window.rate -> hybrid.rate
-)";
+    case 1:    // the seed's hybrid pipeline: gravity monitor, adaptive window (N = 100), hybrid
+    case 2: {  // without the adaptive window
+      test_support::HybridPipelineYaml p;
+      p.window_params = "N: 100";
+      p.hybrid_params = "internal_window: false";
+      p.with_window = variant == 1;
+      y += p.nodes() + "connections:\n" + p.connections();
       break;
-    case 2:  // without the adaptive window
-      y += R"(  monitor: {type: gravity_monitor}
-  hybrid: {type: hybrid_filter, params: {internal_window: false}}
-connections:
-  - imu.accel -> monitor.accel
-  - imu.gyro -> monitor.gyro
-  - imu.gyro -> hybrid.gyro
-  - imu.accel -> hybrid.accel
-  - monitor.qri -> hybrid.qri
-  - monitor.gamma_f -> hybrid.gamma_f
-)";
-      break;
+    }
     case 4:  // each node alone (subtract variant 0 for the node's own cost)
       y += "  monitor: {type: gravity_monitor}\nconnections:\n  - imu.accel -> monitor.accel\n"
            "  - imu.gyro -> monitor.gyro\n";
@@ -206,24 +177,7 @@ void BM_GraphPipeline(benchmark::State& state) {
   const long samples = 200000;
   std::string yaml = pipeline(static_cast<int>(state.range(0)));
   yaml.replace(yaml.find("SAMPLES"), 7, std::to_string(samples));
-  GraphOptions o;
-  o.registry = &registry();
-  o.scan_plugins = false;
-  for (auto _ : state) {
-    state.PauseTiming();
-    Graph g = Graph::from_yaml(yaml, "bench.yaml", ".", o);
-    g.start();
-    state.ResumeTiming();
-    while (g.step()) {
-    }
-    state.PauseTiming();
-    g.finish();
-    state.ResumeTiming();
-  }
-  state.SetItemsProcessed(state.iterations() * samples);
-  state.counters["ns_per_sample"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * samples),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  test_support::run_graph_benchmark(state, yaml, samples);
 }
 BENCHMARK(BM_GraphPipeline)
     ->Arg(0)

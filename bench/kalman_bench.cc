@@ -13,6 +13,7 @@
 #include "fusegraph/plugin.hpp"
 #include "fusegraph/registry.hpp"
 #include "fusegraph/rotation.hpp"
+#include "fusegraph_bench_support.hpp"
 #include "orientation_ekf.hpp"
 #include "six_state_ekf.hpp"
 
@@ -84,15 +85,6 @@ class MemorySource final : public Source {
   OutputPort<Eigen::Dynamic> u_, y_;
 };
 FUSEGRAPH_REGISTER_NODE(MemorySource, "bench_memory_source", "in-memory replay (kalman_bench)");
-
-Registry& registry() {
-  static Registry r = [] {
-    Registry reg;
-    reg.add_static(detail::local_manifest());
-    return reg;
-  }();
-  return r;
-}
 
 // The math alone: fixed-size predict + Joseph update.
 template <int N, int M>
@@ -186,26 +178,7 @@ std::string pipeline(int variant) {
 }
 
 void BM_GraphPipeline(benchmark::State& state) {
-  const long samples = 200000;
-  const std::string yaml = pipeline(static_cast<int>(state.range(0)));
-  GraphOptions o;
-  o.registry = &registry();
-  o.scan_plugins = false;
-  for (auto _ : state) {
-    state.PauseTiming();
-    Graph g = Graph::from_yaml(yaml, "bench.yaml", ".", o);
-    g.start();
-    state.ResumeTiming();
-    while (g.step()) {
-    }
-    state.PauseTiming();
-    g.finish();
-    state.ResumeTiming();
-  }
-  state.SetItemsProcessed(state.iterations() * samples);
-  state.counters["ns_per_sample"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * samples),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  test_support::run_graph_benchmark(state, pipeline(static_cast<int>(state.range(0))), 200000);
 }
 // 0: kalman_filter 2-state, 1: kalman_filter 5-state, 2: EKF orientation, 3: EKF six_state.
 BENCHMARK(BM_GraphPipeline)->DenseRange(0, 3)->ArgName("variant")->Unit(benchmark::kMillisecond);
