@@ -1,6 +1,5 @@
 // Calibration jobs and batches (fusegraph calibrate), and the Allan noise identification.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,17 +8,14 @@
 #include "calib_synthetic.hpp"
 #include "fusegraph/calibration/job.hpp"
 #include "fusegraph/csv.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace fusegraph::calib;
 
 namespace {
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("calib_job_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using fusegraph::test_support::TempDir;
 
 // Writes a synthetic log as CSV through the framework's writer (columns t, a0.., w0.., temp).
 void write_log(const ImuLog& log, const fs::path& file) {
@@ -58,20 +54,20 @@ nominal:
 }  // namespace
 
 TEST(CalibJob, BatchGoesOnPastAFailingLogAndWritesLoadableFiles) {
-  TempDir dir;
-  fs::create_directories(dir.path / "logs");
+  TempDir dir("calib_job");
+  fs::create_directories(dir.root() / "logs");
   const synthetic::Truth truth = synthetic::triad_truth();
   const ImuLog log = synthetic::generate(truth);
-  write_log(log, dir.path / "logs/good_a.csv");
+  write_log(log, dir.root() / "logs/good_a.csv");
   synthetic::Truth other = truth;
   other.seed = 11;
-  write_log(synthetic::generate(other), dir.path / "logs/good_b.csv");
+  write_log(synthetic::generate(other), dir.root() / "logs/good_b.csv");
   {  // a log with a non-numeric cell on line 3
-    std::ofstream bad(dir.path / "logs/bad.csv");
+    std::ofstream bad(dir.root() / "logs/bad.csv");
     bad << "t,a0,a1,a2,w0,w1,w2,temp\n0,1,2,3,4,5,6,25\n0.005,1,two,3,4,5,6,25\n";
   }
-  std::ofstream(dir.path / "job.yaml") << kJob;
-  const CalibrationJob job = load_calibration_job((dir.path / "job.yaml").string());
+  std::ofstream(dir.root() / "job.yaml") << kJob;
+  const CalibrationJob job = load_calibration_job((dir.root() / "job.yaml").string());
   ASSERT_EQ(job.logs.size(), 3u);
   EXPECT_NEAR(job.options.gyro_nominal[0], 16.4 * 180.0 / M_PI, 1e-9);
   const auto outcomes = run_calibration_job(job, 2, false);
@@ -101,11 +97,11 @@ TEST(CalibJob, BatchGoesOnPastAFailingLogAndWritesLoadableFiles) {
 }
 
 TEST(CalibJob, ErrorsNameTheJobFileLineAndKey) {
-  TempDir dir;
+  TempDir dir("calib_job");
   auto expect = [&](const std::string& text, int line, const std::string& what) {
-    std::ofstream(dir.path / "job.yaml") << text;
+    std::ofstream(dir.root() / "job.yaml") << text;
     try {
-      load_calibration_job((dir.path / "job.yaml").string());
+      load_calibration_job((dir.root() / "job.yaml").string());
       FAIL() << "accepted:\n" << text;
     } catch (const fusegraph::ConfigError& e) {
       EXPECT_EQ(e.where().line, line) << e.what();
@@ -114,8 +110,8 @@ TEST(CalibJob, ErrorsNameTheJobFileLineAndKey) {
   };
   std::string job = kJob;
   expect(job, 2, "matches no file");  // logs/*.csv does not exist here
-  fs::create_directories(dir.path / "logs");
-  std::ofstream(dir.path / "logs/x.csv") << "t\n0\n";
+  fs::create_directories(dir.root() / "logs");
+  std::ofstream(dir.root() / "logs/x.csv") << "t\n0\n";
   expect(job + "colour: red\n", 14, "colour");
   std::string wrong = job;
   wrong.replace(wrong.find("[a0, a1, a2]"), 12, "[a0, a1]");
@@ -187,8 +183,8 @@ TEST(CalibNoise, NoiseYamlFromAStaticLog) {
 }
 
 TEST(CalibJob, NoiseModeWritesANoiseFile) {
-  TempDir dir;
-  fs::create_directories(dir.path / "logs");
+  TempDir dir("calib_job");
+  fs::create_directories(dir.root() / "logs");
   ImuLog log;  // 5 min at rest, white noise only
   std::mt19937 rng(9);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -205,10 +201,10 @@ TEST(CalibJob, NoiseModeWritesANoiseFile) {
       log.gyro[j][i] = 16.4 * 180.0 / M_PI * (0.004 * g(rng));
     }
   }
-  write_log(log, dir.path / "logs/static.csv");
-  std::ofstream(dir.path / "job.yaml") << std::string(kJob) + "mode: noise\n";
+  write_log(log, dir.root() / "logs/static.csv");
+  std::ofstream(dir.root() / "job.yaml") << std::string(kJob) + "mode: noise\n";
   const auto outcomes =
-      run_calibration_job(load_calibration_job((dir.path / "job.yaml").string()), 1, false);
+      run_calibration_job(load_calibration_job((dir.root() / "job.yaml").string()), 1, false);
   ASSERT_EQ(outcomes.size(), 1u);
   ASSERT_TRUE(outcomes[0].ok()) << outcomes[0].error;
   EXPECT_TRUE(outcomes[0].output.ends_with("unit.noise.yaml"));

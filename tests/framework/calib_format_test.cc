@@ -1,13 +1,13 @@
 // The IMU calibration and noise files: round trip, strict errors with file:line, and the
 // per-channel conversion of ALGORITHM §2.2 / fusion of §2.3 against hand-computed values.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "fusegraph/imu_calibration.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fs = std::filesystem;
 using fusegraph::ConfigError;
@@ -80,13 +80,6 @@ void expect_same(const ImuCalibration& a, const ImuCalibration& b) {
   }
 }
 
-fs::path temp_dir() {
-  const fs::path d =
-      fs::temp_directory_path() / ("fusegraph_calib_format_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
 const char* kGood = R"(format: fusegraph-imu-calibration
 version: 1
 imu: test
@@ -127,7 +120,8 @@ TEST(CalibFormat, RoundTripIsExact) {
 }
 
 TEST(CalibFormat, SaveIsAtomicAndLoads) {
-  const fs::path dir = temp_dir();
+  const fusegraph::test_support::TempDir tmp("fusegraph_calib_format");
+  const fs::path dir = tmp.root();
   const fs::path file = dir / "imu.yaml";
   const ImuCalibration cal = seed_calibration();
   fusegraph::save_imu_calibration(cal, file.string());
@@ -137,7 +131,6 @@ TEST(CalibFormat, SaveIsAtomicAndLoads) {
   EXPECT_EQ(entries, 1);  // no temporary file left behind
   EXPECT_THROW(fusegraph::save_imu_calibration(cal, (dir / "no/such/dir/x.yaml").string()),
                std::runtime_error);
-  fs::remove_all(dir);
 }
 
 TEST(CalibFormat, MinimalFileGetsDefaults) {
@@ -233,7 +226,8 @@ TEST(NoiseFormat, RoundTripAndErrors) {
   n.sample_rate = 204.8;
   n.accelerometer = ImuNoise::Accelerometer{1.1e-3, 1.5e-2, 2.2e-4, 3.3e-5};
   n.gyroscope = ImuNoise::Gyroscope{8.7e-5, 1.2e-3, 1.0e-5, 2.0e-6, 4.0e-12};
-  const fs::path dir = temp_dir();
+  const fusegraph::test_support::TempDir tmp("fusegraph_calib_format");
+  const fs::path dir = tmp.root();
   const fs::path file = dir / "noise.yaml";
   fusegraph::save_imu_noise(n, file.string());
   const ImuNoise m = fusegraph::load_imu_noise(file.string());
@@ -245,7 +239,6 @@ TEST(NoiseFormat, RoundTripAndErrors) {
   EXPECT_EQ(m.accelerometer->random_walk, 3.3e-5);
   EXPECT_EQ(m.gyroscope->rate_random_walk, 2.0e-6);
   EXPECT_EQ(m.gyroscope->drift_q, 4.0e-12);
-  fs::remove_all(dir);
 
   const std::string bad =
       "format: fusegraph-imu-noise\nversion: 1\nsample_rate: 100\n"

@@ -1,7 +1,7 @@
 # Framework core: params, graph builder and scheduler, plugin loader.
 fusegraph_add_test(test_params SOURCES test_params.cc)
 fusegraph_add_test(test_graph SOURCES test_graph.cc test_nodes.cc
-  LIBRARIES basic_objects plugin_entry)
+  LIBRARIES basic_objects plugin_entry fusegraph_test_support)
 
 # Deliberately mismatched plugins for the loader tests.
 add_library(test_plugin_wrong_abi MODULE plugins/test_plugins.cc)

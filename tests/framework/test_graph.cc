@@ -3,26 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "fusegraph/graph.hpp"
+#include "fusegraph_test_support.hpp"
 #include "test_nodes.hpp"
 
 namespace fusegraph {
 namespace {
 
-Registry& static_registry() {
-  static Registry reg = [] {
-    Registry r;
-    r.add_static(detail::local_manifest());
-    return r;
-  }();
-  return reg;
-}
-
 Graph build(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  GraphOptions o;
-  o.registry = &static_registry();
-  o.scan_plugins = false;
-  o.overrides = overrides;
-  return Graph::from_yaml(yaml, "test.yaml", ".", o);
+  return test_support::build_graph(yaml, ".", overrides);
 }
 
 // Building must fail with a ConfigError at `line` whose message contains `fragment`.

@@ -1,6 +1,5 @@
 // Scoring files (framework/evaluate/trial.hpp) and `fusegraph evaluate` end to end.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include "fusegraph/csv.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/rotation.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fusegraph::eval {
 namespace {
@@ -19,22 +19,14 @@ namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
 const double kNaN = std::nan("");
 
-struct Dir {
-  fs::path path = fs::temp_directory_path() / ("fusegraph_eval_" + std::to_string(::getpid()));
-  Dir() {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Dir() { fs::remove_all(path); }
-  std::string file(const std::string& n) const { return (path / n).string(); }
-};
+using test_support::TempDir;
 
 TEST(EvalTrial, ScoresOnlyMovementSamplesWithTruthAndPairsRowsByTime) {
-  Dir dir;
+  TempDir dir("fusegraph_eval");
   std::mt19937_64 rng(8);
   std::normal_distribution<double> n;
-  CsvWriter truth(dir.file("rec.csv"), {"t", "gx", "qw", "qx", "qy", "qz", "movement"});
-  CsvWriter est(dir.file("est.csv"), {"t", "q.w", "q.x", "q.y", "q.z", "monitor.qri", "nis"});
+  CsvWriter truth(dir.path("rec.csv"), {"t", "gx", "qw", "qx", "qy", "qz", "movement"});
+  CsvWriter est(dir.path("est.csv"), {"t", "q.w", "q.x", "q.y", "q.z", "monitor.qri", "nis"});
   const Eigen::Quaterniond tilt(Eigen::AngleAxisd(3 * kDeg, Eigen::Vector3d::UnitX()));
   const Eigen::Quaterniond turn(Eigen::AngleAxisd(40 * kDeg, Eigen::Vector3d::UnitY()));
   for (int k = 0; k < 1000; ++k) {
@@ -55,8 +47,8 @@ TEST(EvalTrial, ScoresOnlyMovementSamplesWithTruthAndPairsRowsByTime) {
   truth.commit();
   est.commit();
 
-  EXPECT_EQ(truth_path_for(dir.file("rec.csv")), dir.file("rec.csv"));  // BROAD-style
-  const TrialResult r = evaluate_trial(dir.file("est.csv"), dir.file("rec.csv"));
+  EXPECT_EQ(truth_path_for(dir.path("rec.csv")), dir.path("rec.csv"));  // BROAD-style
+  const TrialResult r = evaluate_trial(dir.path("est.csv"), dir.path("rec.csv"));
   EXPECT_EQ(r.name, "rec");
   EXPECT_EQ(r.estimate_rows, 1000);
   EXPECT_EQ(r.unmatched_rows, 1);
@@ -74,11 +66,11 @@ TEST(EvalTrial, ScoresOnlyMovementSamplesWithTruthAndPairsRowsByTime) {
 }
 
 TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
-  Dir dir;
+  TempDir dir("fusegraph_eval");
   {
-    CsvWriter raw(dir.file("walk.csv"), {"t", "gx"});
-    CsvWriter truth(dir.file("walk_truth.csv"), {"t", "qw", "qx", "qy", "qz", "quasi_static"});
-    CsvWriter est(dir.file("est.csv"),
+    CsvWriter raw(dir.path("walk.csv"), {"t", "gx"});
+    CsvWriter truth(dir.path("walk_truth.csv"), {"t", "qw", "qx", "qy", "qz", "quasi_static"});
+    CsvWriter est(dir.path("est.csv"),
                   {"t", "hybrid.euler.roll", "hybrid.euler.pitch", "hybrid.euler.yaw", "qri",
                    "hybrid.nis", "hybrid.gamma_theta"});
     for (int k = 0; k < 100; ++k) {
@@ -98,8 +90,8 @@ TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
     truth.commit();
     est.commit();
   }
-  EXPECT_EQ(truth_path_for(dir.file("walk.csv")), dir.file("walk_truth.csv"));
-  const TrialResult r = evaluate_trial(dir.file("est.csv"), dir.file("walk_truth.csv"));
+  EXPECT_EQ(truth_path_for(dir.path("walk.csv")), dir.path("walk_truth.csv"));
+  const TrialResult r = evaluate_trial(dir.path("est.csv"), dir.path("walk_truth.csv"));
   EXPECT_EQ(r.name, "walk");
   EXPECT_EQ(r.orientation_columns, "hybrid.euler.{roll,pitch,yaw}");
   ASSERT_TRUE(r.has_labels);
@@ -112,7 +104,7 @@ TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
   EXPECT_DOUBLE_EQ(r.nis.mean(), 3.0);
   EvaluationOptions ungated;
   ungated.columns.nis_gate = "-";
-  EXPECT_EQ(evaluate_trial(dir.file("est.csv"), dir.file("walk_truth.csv"), ungated).nis.count(),
+  EXPECT_EQ(evaluate_trial(dir.path("est.csv"), dir.path("walk_truth.csv"), ungated).nis.count(),
             100);
   const std::string table = format_results({r, r});
   EXPECT_NE(table.find("| walk | 100 |"), std::string::npos) << table;
@@ -120,21 +112,21 @@ TEST(EvalTrial, SimulatorTruthLabelsScoreTheQri) {
 }
 
 TEST(EvalTrial, AmbiguousOrMissingOrientationColumnsAreErrors) {
-  Dir dir;
+  TempDir dir("fusegraph_eval");
   {
-    CsvWriter est(dir.file("est.csv"),
+    CsvWriter est(dir.path("est.csv"),
                   {"t", "a.w", "a.x", "a.y", "a.z", "b.w", "b.x", "b.y", "b.z"});
     est.write_row(std::vector<double>{0, 1, 0, 0, 0, 1, 0, 0, 0});
     est.commit();
-    CsvWriter truth(dir.file("truth.csv"), {"t", "qw", "qx", "qy", "qz"});
+    CsvWriter truth(dir.path("truth.csv"), {"t", "qw", "qx", "qy", "qz"});
     truth.write_row(std::vector<double>{0, 1, 0, 0, 0});
     truth.commit();
   }
-  EXPECT_THROW(evaluate_trial(dir.file("est.csv"), dir.file("truth.csv")), std::runtime_error);
+  EXPECT_THROW(evaluate_trial(dir.path("est.csv"), dir.path("truth.csv")), std::runtime_error);
   EvaluationOptions o;
   o.columns.quaternion = "b";
-  EXPECT_EQ(evaluate_trial(dir.file("est.csv"), dir.file("truth.csv"), o).errors.total.count(), 1);
-  EXPECT_THROW(truth_path_for(dir.file("est.csv")), std::runtime_error);  // no truth anywhere
+  EXPECT_EQ(evaluate_trial(dir.path("est.csv"), dir.path("truth.csv"), o).errors.total.count(), 1);
+  EXPECT_THROW(truth_path_for(dir.path("est.csv")), std::runtime_error);  // no truth anywhere
 }
 
 const std::string kBroad = std::string(FUSEGRAPH_SHARED_DATA_DIR) + "/broad";
@@ -142,12 +134,12 @@ const std::string kTrial = kBroad + "/02_undisturbed_slow_rotation_B.csv.gz";
 
 TEST(EvalTrial, BroadTrialAgainstItselfRotatedInHeading) {
   if (!fs::exists(kTrial)) GTEST_SKIP() << "BROAD data not found at " << kBroad;
-  Dir dir;
+  TempDir dir("fusegraph_eval");
   // The estimate: BROAD's own truth turned 10° about the world vertical → heading 10°, incl 0.
   CsvReader in(kTrial);
   in.select({in.column("t"), in.column("qw"), in.column("qx"), in.column("qy"), in.column("qz"),
              in.column("movement")});
-  CsvWriter est(dir.file("est.csv"), {"t", "q.w", "q.x", "q.y", "q.z"});
+  CsvWriter est(dir.path("est.csv"), {"t", "q.w", "q.x", "q.y", "q.z"});
   const Eigen::Quaterniond turn(Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitZ()));
   std::int64_t expected = 0;
   while (in.next()) {
@@ -157,7 +149,7 @@ TEST(EvalTrial, BroadTrialAgainstItselfRotatedInHeading) {
     expected += (in.value(5) == 1.0 && std::isfinite(in.value(1))) ? 1 : 0;
   }
   est.commit();
-  const TrialResult r = evaluate_trial(dir.file("est.csv"), truth_path_for(kTrial));
+  const TrialResult r = evaluate_trial(dir.path("est.csv"), truth_path_for(kTrial));
   EXPECT_EQ(r.name, "02_undisturbed_slow_rotation_B");
   EXPECT_GT(expected, 10000);
   EXPECT_EQ(r.counted, expected);
@@ -170,25 +162,25 @@ TEST(EvalTrial, BroadTrialAgainstItselfRotatedInHeading) {
 TEST(EvalTrial, CliRunsAPipelinePerRecordingAndPrintsTheTable) {
   const std::string bin = std::string(FUSEGRAPH_BINARY_DIR) + "/bin/fusegraph";
   if (!fs::exists(kTrial)) GTEST_SKIP() << "BROAD data not found at " << kBroad;
-  Dir dir;
+  TempDir dir("fusegraph_eval");
   // A pass-through pipeline: the "estimate" is the recording's own truth quaternion, so every
   // error must be exactly 0; this checks the wiring (source and sink paths, pairing, report).
-  const std::string config = dir.file("passthrough.yaml");
+  const std::string config = dir.path("passthrough.yaml");
   std::ofstream(config) << "nodes:\n"
                            "  imu: {type: csv_source, params: {path: x.csv, outputs: {q: {type: "
                            "quaternion, columns: [qw, qx, qy, qz]}}}}\n"
                            "  out: {type: csv_sink, params: {path: y.csv, inputs: [q]}}\n"
                            "connections:\n  - imu.q -> out.q\n";
-  const std::string report = dir.file("report.csv");
+  const std::string report = dir.path("report.csv");
   const std::string cmd = bin + " evaluate " + config + " --data " + kTrial + " --out " +
-                          dir.file("out") + " --report " + report + " > " + dir.file("stdout");
+                          dir.path("out") + " --report " + report + " > " + dir.path("stdout");
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::ifstream in(dir.file("stdout"));
+  std::ifstream in(dir.path("stdout"));
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_NE(text.str().find("| 02_undisturbed_slow_rotation_B |"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("| all_trials | 1 | 0.000 |"), std::string::npos) << text.str();
-  EXPECT_TRUE(fs::exists(dir.file("out/passthrough__02_undisturbed_slow_rotation_B.csv")));
+  EXPECT_TRUE(fs::exists(dir.path("out/passthrough__02_undisturbed_slow_rotation_B.csv")));
   CsvReader rep(report);
   rep.select({rep.column("incl RMSE"), rep.column("samples")});
   ASSERT_TRUE(rep.next());
@@ -198,25 +190,25 @@ TEST(EvalTrial, CliRunsAPipelinePerRecordingAndPrintsTheTable) {
 
 TEST(EvalTrial, CliScoresSimulatorLabelsThroughAPipeline) {
   const std::string bin = std::string(FUSEGRAPH_BINARY_DIR) + "/bin/fusegraph";
-  Dir dir;
+  TempDir dir("fusegraph_eval");
   // The simulator's truth file as the recording (it has qw..qz, so it is its own truth), piped
   // through csv_source → csv_sink: the quaternion and the label come back unchanged, so the
   // scores must be perfect — this checks the quasi_static pairing and the QRI columns end to end.
   const std::string sim_cmd = bin + " simulate " + std::string(FUSEGRAPH_SOURCE_DIR) +
-                              "/configs/scenarios/fast_walk_impacts.yaml --out " + dir.file("sim") +
+                              "/configs/scenarios/fast_walk_impacts.yaml --out " + dir.path("sim") +
                               " > /dev/null";
   ASSERT_EQ(std::system(sim_cmd.c_str()), 0) << sim_cmd;
-  const std::string config = dir.file("labels.yaml");
+  const std::string config = dir.path("labels.yaml");
   std::ofstream(config) << "nodes:\n"
                            "  src: {type: csv_source, params: {path: x.csv, outputs: {\n"
                            "    q: {type: quaternion, columns: [qw, qx, qy, qz]},\n"
                            "    qri: {type: flag, columns: [quasi_static]}}}}\n"
                            "  sink: {type: csv_sink, params: {path: y.csv, inputs: [q, qri]}}\n"
                            "connections:\n  - src.q -> sink.q\n  - src.qri -> sink.qri\n";
-  const std::string report = dir.file("report.csv");
+  const std::string report = dir.path("report.csv");
   const std::string cmd = bin + " evaluate " + config + " --data " +
-                          dir.file("sim/fast_walk_impacts_truth.csv") + " --out " +
-                          dir.file("out") + " --report " + report + " > /dev/null";
+                          dir.path("sim/fast_walk_impacts_truth.csv") + " --out " +
+                          dir.path("out") + " --report " + report + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   CsvReader rep(report);
   rep.select({rep.column("samples"), rep.column("incl RMSE"), rep.column("QRI prec"),

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "fusegraph_test_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -27,18 +29,7 @@ std::string slurp(const fs::path& p) {
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fusegraph_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  void write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-  }
+  void write(const std::string& name, const std::string& text) { tmp_.write(name, text); }
   Result run(const std::string& args) {
     const std::string cmd = std::string(FUSEGRAPH_CLI) + " " + args + " > " +
                             (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
@@ -49,7 +40,8 @@ class Cli : public ::testing::Test {
     r.err = slurp(dir_ / "stderr");
     return r;
   }
-  fs::path dir_;
+  fusegraph::test_support::TempDir tmp_{"fusegraph_cli"};
+  const fs::path dir_ = tmp_.root();
 };
 
 constexpr const char* kPipeline = R"(nodes:

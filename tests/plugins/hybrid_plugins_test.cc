@@ -3,8 +3,8 @@
 // hand; imu_model recovers SI values from raw seed-layout channels with a calibration file;
 // configuration errors; NaN cells; configs/hybrid.yaml and configs/standard_kf.yaml run.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -18,6 +18,7 @@
 #include "fusegraph/graph.hpp"
 #include "fusegraph/imu_calibration.hpp"
 #include "fusegraph/rotation.hpp"
+#include "fusegraph_test_support.hpp"
 #include "hybrid_sim.hpp"
 
 namespace fs = std::filesystem;
@@ -25,34 +26,11 @@ namespace fs = std::filesystem;
 namespace fusegraph {
 namespace {
 
-Registry& static_registry() {
-  static Registry reg = [] {
-    Registry r;
-    r.add_static(detail::local_manifest());
-    return r;
-  }();
-  return reg;
-}
-
-GraphOptions static_options(std::vector<std::string> overrides = {}) {
-  GraphOptions o;
-  o.registry = &static_registry();
-  o.scan_plugins = false;
-  o.overrides = std::move(overrides);
-  return o;
-}
+using test_support::static_graph_options;
 
 class HybridPlugins : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("fusegraph_hybrid_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return tmp_.path(name); }
 
   // t, gx, gy, gz, ax, ay, az (one NaN accel cell every `nan_every` rows, 0 = none).
   std::string write_log(const std::vector<test::GaitSample>& data, int nan_every = 0) const {
@@ -81,7 +59,7 @@ class HybridPlugins : public ::testing::Test {
     while (r.next()) rows.emplace_back(r.values().begin(), r.values().end());
     return rows;
   }
-  fs::path dir_;
+  test_support::TempDir tmp_{"fusegraph_hybrid"};
 };
 
 const char* kSource = R"(  imu:
@@ -103,24 +81,14 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
   s.duration = 20.0;
   const auto data = test::generate_gait(s);
   const std::string log = write_log(data), out = path("out.csv");
-  const std::string yaml = std::string("nodes:\n") + kSource +
-                           R"(  monitor: {type: gravity_monitor, params: {sigma_accel: 0.0147}}
-  window:  {type: adaptive_window, params: {d: 0.0075, N: 100}}
-  hybrid:  {type: hybrid_filter, params: {sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-6}}
-  out: {type: csv_sink, params: {path: OUT, inputs: [euler, quaternion, drift, qri, gamma_d, window, nis]}}
-connections:
-  - imu.accel -> monitor.accel
-  - imu.gyro -> monitor.gyro
-  - imu.accel -> window.accel
-  - monitor.qri -> window.qri
-  - imu.gyro -> hybrid.gyro
-  - imu.accel -> hybrid.accel
-  - monitor.qri -> hybrid.qri
-  - monitor.gamma_f -> hybrid.gamma_f
-  - window.gamma_aew -> hybrid.gamma_aew
-  - window.window -> hybrid.window
-  - window.rate -> hybrid.rate
-  - hybrid.euler -> out.euler
+  test_support::HybridPipelineYaml pipeline;
+  pipeline.monitor_params = "sigma_accel: 0.0147";
+  pipeline.window_params = "d: 0.0075, N: 100";
+  pipeline.hybrid_params = "sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-6";
+  const char* out_node =
+      "  out: {type: csv_sink, params: {path: OUT, inputs: [euler, quaternion, drift, qri, "
+      "gamma_d, window, nis]}}\n";
+  const char* out_connections = R"(  - hybrid.euler -> out.euler
   - hybrid.quaternion -> out.quaternion
   - hybrid.drift -> out.drift
   - monitor.qri -> out.qri
@@ -128,9 +96,11 @@ connections:
   - hybrid.window_used -> out.window
   - hybrid.nis -> out.nis
 )";
+  const std::string yaml = std::string("nodes:\n") + kSource + pipeline.nodes() + out_node +
+                           "connections:\n" + pipeline.connections() + out_connections;
   std::string text = with_log(yaml, log);
   text.replace(text.find("OUT"), 3, out);
-  Graph g = Graph::from_yaml(text, "pipeline.yaml", dir_.string(), static_options());
+  Graph g = Graph::from_yaml(text, "pipeline.yaml", tmp_.root().string(), static_graph_options());
   const RunSummary summary = g.run();
   ASSERT_EQ(summary.samples, static_cast<std::int64_t>(data.size()));
   std::vector<std::string> header;
@@ -205,15 +175,10 @@ connections:
 )",
       log);
   text.replace(text.find("OUT"), 3, out);
-  Graph g = Graph::from_yaml(text, "standard.yaml", dir_.string(), static_options());
+  Graph g = Graph::from_yaml(text, "standard.yaml", tmp_.root().string(), static_graph_options());
   const RunSummary summary = g.run();
-  std::int64_t missing = -1;
-  for (const auto& r : summary.reports) {
-    for (const auto& l : r.report.lines()) {
-      if (r.node == "kf" && l.name == "accel missing or non-finite") missing = l.count;
-    }
-  }
-  EXPECT_EQ(missing, static_cast<std::int64_t>(data.size() / 50));
+  EXPECT_EQ(test_support::report_count(summary, "kf", "accel missing or non-finite"),
+            static_cast<std::int64_t>(data.size() / 50));
   std::vector<std::string> header;
   const auto rows = read(out, &header);
   hybrid::HybridConfig hc;
@@ -242,7 +207,7 @@ TEST_F(HybridPlugins, ConfigurationErrorsNameTheKey) {
                      "}}\nconnections:\n  - imu.gyro -> kf.gyro\n"
                      "  - imu.accel -> kf.accel\n",
                  log);
-    return Graph::from_yaml(text, "bad.yaml", dir_.string(), static_options());
+    return Graph::from_yaml(text, "bad.yaml", tmp_.root().string(), static_graph_options());
   };
   auto expect_error = [&](const std::string& params, const std::string& key) {
     try {
@@ -326,7 +291,7 @@ connections:
   - model.accel_disagreement -> out.accel_disagreement
   - model.gyro_disagreement -> out.gyro_disagreement
 )";
-  Graph g = Graph::from_yaml(text, "imu.yaml", dir_.string(), static_options());
+  Graph g = Graph::from_yaml(text, "imu.yaml", tmp_.root().string(), static_graph_options());
   g.run();
   std::vector<std::string> header;
   const auto rows = read(out, &header);
@@ -355,14 +320,25 @@ TEST_F(HybridPlugins, ShippedConfigsRun) {
     const std::string file = std::string(FUSEGRAPH_SOURCE_DIR) + "/configs/" + config;
     ASSERT_TRUE(fs::exists(file)) << file;
     const std::string out = path(std::string("out_") + config + ".csv");
-    Graph g = Graph::from_file(file, static_options({"imu.path=" + log, "out.path=" + out}));
+    Graph g = Graph::from_file(file, static_graph_options({"imu.path=" + log, "out.path=" + out}));
     const RunSummary summary = g.run();
     EXPECT_EQ(summary.samples, 2000) << config;
     std::vector<std::string> header;
     const auto rows = read(out, &header);
     ASSERT_EQ(rows.size(), 2000u);
+    // NIS exists only where F3 updated (an empty cell otherwise); every other value is finite.
+    const auto column = [&](const std::string& name) {
+      return std::find(header.begin(), header.end(), name) - header.begin();
+    };
+    const std::size_t nis = column("nis"), gate = column("gamma_theta");
     for (const auto& r : rows) {
-      for (double v : r) ASSERT_TRUE(std::isfinite(v)) << config;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        if (i == nis && gate < r.size()) {
+          ASSERT_EQ(std::isfinite(r[i]), r[gate] == 1.0) << config;
+        } else {
+          ASSERT_TRUE(std::isfinite(r[i])) << config << " column " << header[i];
+        }
+      }
     }
   }
 }

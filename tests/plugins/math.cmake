@@ -1,9 +1,11 @@
 # Filter plugins of helper "math": kalman_filter, extended_kalman_filter (ALGORITHM §4.1, §6).
 fusegraph_add_test(test_kalman_filter_node
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_kalman_filter_node.cc
-  LIBRARIES kalman_filter_objects csv_source_objects csv_sink_objects plugin_entry)
+  LIBRARIES kalman_filter_objects csv_source_objects csv_sink_objects plugin_entry
+    fusegraph_test_support)
 if(TARGET extended_kalman_filter_objects)
   fusegraph_add_test(test_extended_kalman_filter_node
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_extended_kalman_filter_node.cc
-    LIBRARIES extended_kalman_filter_objects csv_source_objects csv_sink_objects plugin_entry)
+    LIBRARIES extended_kalman_filter_objects csv_source_objects csv_sink_objects plugin_entry
+      fusegraph_test_support)
 endif()

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,26 +13,12 @@
 #include <vector>
 
 #include "fusegraph/graph.hpp"
-#include "fusegraph/plugin.hpp"
-#include "fusegraph/registry.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fusegraph::math_test {
 
-inline Registry& static_registry() {
-  static Registry reg = [] {
-    Registry r;
-    r.add_static(detail::local_manifest());
-    return r;
-  }();
-  return reg;
-}
-
-inline Graph build_graph(const std::string& yaml, const std::string& base_dir) {
-  GraphOptions o;
-  o.registry = &static_registry();
-  o.scan_plugins = false;
-  return Graph::from_yaml(yaml, "test.yaml", base_dir, o);
-}
+using test_support::build_graph;
+using test_support::report_count;
 
 /// A CSV table read back: column name → values (empty cell → NaN).
 struct Table {
@@ -78,33 +63,12 @@ inline Table read_csv(const std::string& path) {
 /// A fresh temporary folder per test, removed afterwards.
 class TempDirTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fusegraph_math_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" +
-            info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string file(const std::string& name, const std::string& content) const {
-    const auto path = dir_ / name;
-    std::ofstream(path) << content;
-    return path.string();
+    return tmp_.write(name, content);
   }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
+  std::string path(const std::string& name) const { return tmp_.path(name); }
+  test_support::TempDir tmp_{"fusegraph_math"};
+  const std::filesystem::path dir_ = tmp_.root();
 };
-
-/// Count reported by `node` under `line`, or −1.
-inline std::int64_t report_count(const RunSummary& s, const std::string& node,
-                                 const std::string& line) {
-  for (const auto& r : s.reports) {
-    if (r.node != node) continue;
-    for (const auto& l : r.report.lines())
-      if (l.name == line) return l.count;
-  }
-  return -1;
-}
 
 }  // namespace fusegraph::math_test

@@ -316,11 +316,9 @@ TEST_F(EkfNodeTest, ShippedConfigRunsForBothModels) {
   }
   const std::string input = file("walk.csv", csv.str());
   for (const std::string model : {"orientation", "six_state"}) {
-    GraphOptions o;
-    o.registry = &static_registry();
-    o.scan_plugins = false;
-    o.overrides = {"imu.path=" + input, "out.path=" + path("ekf.csv"), "ekf.model=" + model};
-    Graph g = Graph::from_file(config, o);
+    Graph g = Graph::from_file(
+        config, test_support::static_graph_options(
+                    {"imu.path=" + input, "out.path=" + path("ekf.csv"), "ekf.model=" + model}));
     g.run();
     const Table out = read_csv(path("ekf.csv"));
     ASSERT_EQ(out.rows(), t.gyro.size());
