@@ -60,35 +60,6 @@ RowError parse_row(const char* b, const char* e, const Selection& sel, double* v
 
 }  // namespace
 
-bool split_cell(const char* p, const char* e, char delimiter, const char** cb, const char** ce,
-                const char** after) {
-  const char* s = p;
-  while (s < e && is_blank(*s)) ++s;
-  if (s < e && *s == '"') {
-    const char* q = s + 1;
-    for (;;) {
-      const char* quote = find_char(q, e, '"');
-      if (quote == nullptr) return false;
-      if (quote + 1 < e && quote[1] == '"') {
-        q = quote + 2;
-        continue;
-      }
-      *cb = s + 1;
-      *ce = quote;
-      const char* t = quote + 1;
-      while (t < e && is_blank(*t)) ++t;
-      if (t < e && *t != delimiter) return false;
-      *after = t;
-      return true;
-    }
-  }
-  const char* d = find_char(p, e, delimiter);
-  *cb = p;
-  *ce = d == nullptr ? e : d;
-  *after = *ce;
-  return true;
-}
-
 BlockFiller::BlockFiller(std::string path, std::unique_ptr<ByteSource> source, std::size_t capacity)
     : path_(std::move(path)),
       source_(std::move(source)),

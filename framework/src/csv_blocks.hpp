@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "csv_cell.hpp"
 #include "csv_input.hpp"
 
 namespace fusegraph::csv_detail {
@@ -82,7 +83,34 @@ void parse_rows(Block& b, const Selection& sel, std::size_t from);
 
 /// Splits off the cell starting at p in [p, e): its content [*cb, *ce) (quotes removed) and the
 /// position after it (the delimiter, or e). False for a malformed quoted cell.
-bool split_cell(const char* p, const char* e, char delimiter, const char** cb, const char** ce,
-                const char** after);
+inline bool split_cell(const char* p, const char* e, char delimiter, const char** cb,
+                       const char** ce, const char** after) {
+  const char* s = p;
+  while (s < e && is_blank(*s)) ++s;
+  if (s < e && *s == '"') {
+    const char* q = s + 1;
+    for (;;) {
+      const char* quote = find_char(q, e, '"');
+      if (quote == nullptr) return false;
+      if (quote + 1 < e && quote[1] == '"') {
+        q = quote + 2;
+        continue;
+      }
+      *cb = s + 1;
+      *ce = quote;
+      const char* t = quote + 1;
+      while (t < e && is_blank(*t)) ++t;
+      if (t < e && *t != delimiter) return false;
+      *after = t;
+      return true;
+    }
+  }
+  const char* d = p;  // cells are short: a byte loop beats a memchr call
+  while (d < e && *d != delimiter) ++d;
+  *cb = p;
+  *ce = d;
+  *after = d;
+  return true;
+}
 
 }  // namespace fusegraph::csv_detail

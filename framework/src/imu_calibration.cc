@@ -8,25 +8,14 @@
 #include <sstream>
 
 #include "fusegraph/params.hpp"
-#include "yaml_emit.hpp"
+#include "imu_file_format.hpp"
 
 namespace fusegraph {
 namespace {
 
+using detail::check_format;
 using detail::yaml_number;
 using detail::yaml_quote;
-
-void check_format(const Params& root, const char* format, int version) {
-  const std::string f = root.required_text("format", "file format name");
-  if (f != format) {
-    root.fail("format", "expected '" + std::string(format) + "', got '" + f + "'");
-  }
-  const long v = root.required_integer("version", "file format version");
-  if (v != version) {
-    root.fail("version", "unsupported version " + std::to_string(v) + " (this build reads " +
-                             std::to_string(version) + ")");
-  }
-}
 
 double nonnegative(const Params& m, std::string_view key, std::string_view description) {
   return m.optional_number(key, description, Check::nonnegative()).value_or(0.0);

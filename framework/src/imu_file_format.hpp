@@ -1,11 +1,27 @@
-// Private to the calibration and noise writers: YAML scalars that read back exactly.
+// Private to the IMU calibration and noise files (imu_calibration.cc, imu_noise.cc): the
+// format/version header check and YAML scalars that read back exactly.
 #pragma once
 
 #include <charconv>
 #include <cstdio>
 #include <string>
 
+#include "fusegraph/params.hpp"
+
 namespace fusegraph::detail {
+
+/// Requires `format: <format>` and `version: <version>` at the top of the file.
+inline void check_format(const Params& root, const char* format, long version) {
+  const std::string f = root.required_text("format", "file format name");
+  if (f != format) {
+    root.fail("format", "expected '" + std::string(format) + "', got '" + f + "'");
+  }
+  const long v = root.required_integer("version", "file format version");
+  if (v != version) {
+    root.fail("version", "unsupported version " + std::to_string(v) + " (this build reads " +
+                             std::to_string(version) + ")");
+  }
+}
 
 /// `s` as a YAML double-quoted string, with escapes for quotes, backslashes and control bytes.
 inline std::string yaml_quote(const std::string& s) {

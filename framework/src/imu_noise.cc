@@ -11,7 +11,7 @@
 
 #include "fusegraph/imu_calibration.hpp"
 #include "fusegraph/params.hpp"
-#include "yaml_emit.hpp"
+#include "imu_file_format.hpp"
 
 namespace fusegraph {
 namespace {
@@ -27,15 +27,7 @@ double required_nonnegative(const Params& m, std::string_view key, std::string_v
 
 ImuNoise parse_imu_noise(const ConfigPtr& root_node) {
   const Params root(root_node, "", "");
-  const std::string f = root.required_text("format", "file format name");
-  if (f != kImuNoiseFormat) {
-    root.fail("format", "expected '" + std::string(kImuNoiseFormat) + "', got '" + f + "'");
-  }
-  const long v = root.required_integer("version", "file format version");
-  if (v != kImuNoiseVersion) {
-    root.fail("version", "unsupported version " + std::to_string(v) + " (this build reads " +
-                             std::to_string(kImuNoiseVersion) + ")");
-  }
+  detail::check_format(root, kImuNoiseFormat, kImuNoiseVersion);
   ImuNoise n;
   n.imu = root.text("imu", "", "IMU name");
   n.sources = root.texts("source", {}, "input files the fit came from");
