@@ -14,6 +14,29 @@ bool usable_accel(const InputPort<3>& a) {
   const auto v = a.value();
   return v.allFinite() && v.squaredNorm() > 0.0;
 }
+
+// The settings both models take, read under the same keys (docs are recorded once per key).
+template <class Settings>
+Settings shared_settings(const Params& p) {
+  Settings s;
+  s.sample_time =
+      1.0 / p.number("sample_rate", 200.0, "IMU sample rate (T = 1/rate)", Check::positive(), "Hz");
+  s.gravity = p.number("gravity", 9.81, "gravity magnitude g", Check::positive(), "m/s²");
+  s.gyro_noise =
+      p.number("gyro_noise", 2e-3, "gyro white noise σ_ω per sample", Check::positive(), "rad/s");
+  s.accel_noise = p.number("accel_noise", 0.05, "accelerometer noise σ_a per sample",
+                           Check::positive(), "m/s²");
+  s.rate_floor = p.number("rate_floor", 0.0, "extra angle diffusion σ_fl (Q' angle block)",
+                          Check::nonnegative(), "rad/s");
+  s.quasi_static =
+      p.number("quasi_static", 0.1, "tolerated residual acceleration σ_qs (adds (σ_qs/g)² to R)",
+               Check::nonnegative(), "m/s²");
+  s.initial_angle_std =
+      p.number("initial_angle_std", 0.035, "initial roll/pitch std", Check::positive(), "rad");
+  s.initial_yaw_std =
+      p.number("initial_yaw_std", 1e-3, "initial yaw std", Check::positive(), "rad");
+  return s;
+}
 }  // namespace
 
 void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
@@ -24,35 +47,8 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
              "§6: θ, η, Φ = [[I, T·I], [0, A_ηp]], switched rows)",
              {"orientation", "six_state"});
   six_state_ = model == "six_state";
-  const double rate =
-      p.number("sample_rate", 200.0, "IMU sample rate (T = 1/rate)", Check::positive(), "Hz");
-  const double gravity =
-      p.number("gravity", 9.81, "gravity magnitude g", Check::positive(), "m/s²");
-  const double gyro_noise =
-      p.number("gyro_noise", 2e-3, "gyro white noise σ_ω per sample", Check::positive(), "rad/s");
-  const double accel_noise = p.number("accel_noise", 0.05, "accelerometer noise σ_a per sample",
-                                      Check::positive(), "m/s²");
-  const double rate_floor =
-      p.number("rate_floor", 0.0, "extra angle diffusion σ_fl (Q' angle block)",
-               Check::nonnegative(), "rad/s");
-  const double quasi_static =
-      p.number("quasi_static", 0.1, "tolerated residual acceleration σ_qs (adds (σ_qs/g)² to R)",
-               Check::nonnegative(), "m/s²");
-  const double angle0 =
-      p.number("initial_angle_std", 0.035, "initial roll/pitch std", Check::positive(), "rad");
-  const double yaw0 =
-      p.number("initial_yaw_std", 1e-3, "initial yaw std", Check::positive(), "rad");
-
   if (!six_state_ || describing) {
-    OrientationEkfSettings s;
-    s.sample_time = 1.0 / rate;
-    s.gravity = gravity;
-    s.gyro_noise = gyro_noise;
-    s.accel_noise = accel_noise;
-    s.rate_floor = rate_floor;
-    s.quasi_static = quasi_static;
-    s.initial_angle_std = angle0;
-    s.initial_yaw_std = yaw0;
+    OrientationEkfSettings s = shared_settings<OrientationEkfSettings>(p);
     s.exact_propagation =
         p.text("propagation", "exact",
                "orientation: exact (q ⊗ exp(ωT), ALGORITHM §13.2) or euler (θ += T·E(θ)ω, §1.2)",
@@ -69,15 +65,7 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
     orientation_ = std::make_unique<OrientationEkf>(s);
   }
   if (six_state_ || describing) {
-    SixStateEkfSettings s;
-    s.sample_time = 1.0 / rate;
-    s.gravity = gravity;
-    s.gyro_noise = gyro_noise;
-    s.accel_noise = accel_noise;
-    s.rate_floor = rate_floor;
-    s.quasi_static = quasi_static;
-    s.initial_angle_std = angle0;
-    s.initial_yaw_std = yaw0;
+    SixStateEkfSettings s = shared_settings<SixStateEkfSettings>(p);
     const std::vector<double> tau = p.numbers(
         "tau", {100.0}, "six_state: gyro error time constants τ (1 or 3 values); a = −exp(−T/τ)",
         Check::positive(), "s");
@@ -137,10 +125,14 @@ void ExtendedKalmanFilterNode::publish(const Estimator& est, const Eigen::Vector
     s_out_.set(d.S().reshaped(), time);
     nis_out_.set(d.nis(), time);
   } else {
-    innov_out_.invalidate(time);
-    s_out_.invalidate(time);
-    nis_out_.invalidate(time);
+    invalidate_update_outputs(time);
   }
+}
+
+void ExtendedKalmanFilterNode::invalidate_update_outputs(double time) {
+  innov_out_.invalidate(time);
+  s_out_.invalidate(time);
+  nis_out_.invalidate(time);
 }
 
 void ExtendedKalmanFilterNode::step(const Tick& tick) {
@@ -176,9 +168,7 @@ void ExtendedKalmanFilterNode::step(const Tick& tick) {
     quaternion_out_.invalidate(tick.time);
     bias_out_.invalidate(tick.time);
     cov_out_.invalidate(tick.time);
-    innov_out_.invalidate(tick.time);
-    s_out_.invalidate(tick.time);
-    nis_out_.invalidate(tick.time);
+    invalidate_update_outputs(tick.time);
   }
 }
 

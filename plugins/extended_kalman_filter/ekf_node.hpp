@@ -49,6 +49,8 @@ class ExtendedKalmanFilterNode final : public Node {
  private:
   template <class Estimator>
   void publish(const Estimator& est, const Eigen::Vector3d& bias, bool updated, double time);
+  /// innovation, S and nis: invalid when no measurement update took place.
+  void invalidate_update_outputs(double time);
 
   bool six_state_ = false;
   bool tilt_rate_input_ = false, switch_inputs_ = false;
