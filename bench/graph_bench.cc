@@ -7,6 +7,7 @@
 
 #include "fusegraph/graph.hpp"
 #include "fusegraph/plugin.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace {
 
@@ -30,11 +31,6 @@ class Counter final : public fusegraph::Source {
 FUSEGRAPH_REGISTER_NODE(Counter, "bench_counter", "endless in-memory source");
 
 fusegraph::Graph chain(int n) {
-  static fusegraph::Registry registry = [] {
-    fusegraph::Registry r;
-    r.add_static(fusegraph::detail::local_manifest());
-    return r;
-  }();
   std::string yaml = "nodes:\n  src: {type: bench_counter}\n";
   std::string conns = "connections:\n";
   std::string prev = "src.y";
@@ -44,10 +40,7 @@ fusegraph::Graph chain(int n) {
     conns += "  - " + prev + " -> " + name + ".in\n";
     prev = name + ".out";
   }
-  fusegraph::GraphOptions options;
-  options.registry = &registry;
-  options.scan_plugins = false;
-  return fusegraph::Graph::from_yaml(yaml + (n > 0 ? conns : ""), "bench", ".", options);
+  return fusegraph::test_support::build_graph(yaml + (n > 0 ? conns : ""), ".", {}, "bench");
 }
 
 void BM_GraphChain(benchmark::State& state) {
