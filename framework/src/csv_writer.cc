@@ -71,6 +71,7 @@ struct CsvWriter::Impl {
   std::vector<std::vector<double>> blocks;
   std::size_t block_rows = 0;  // rows per block
   std::size_t filling = 0;     // rows in the caller's block
+  std::size_t fill_index = 0;  // the caller's block, (head + queued) % kRowBlocks; caller only
   std::mutex mutex;
   std::condition_variable block_queued, block_done;
   std::size_t head = 0;
@@ -188,14 +189,14 @@ struct CsvWriter::Impl {
   void queue_block() {
     std::unique_lock lock(mutex);
     if (failure) std::rethrow_exception(failure);
-    blocks[(head + queued) % kRowBlocks].resize(filling * columns);
+    blocks[fill_index].resize(filling * columns);
     ++queued;
     block_queued.notify_one();
     block_done.wait(lock, [&] { return queued < kRowBlocks || failure; });
     if (failure) std::rethrow_exception(failure);
     filling = 0;
-    std::vector<double>& next = blocks[(head + queued) % kRowBlocks];
-    next.resize(block_rows * columns);
+    fill_index = (fill_index + 1) % kRowBlocks;
+    blocks[fill_index].resize(block_rows * columns);
   }
 
   /// Queues the last rows and waits for the writer thread to write everything. Throws its
@@ -322,8 +323,7 @@ void CsvWriter::write_row(std::span<const double> values) {
   } else {
     if (w.filling == w.block_rows) w.queue_block();
     std::copy(values.begin(), values.end(),
-              w.blocks[(w.head + w.queued) % kRowBlocks].begin() +
-                  static_cast<std::ptrdiff_t>(w.filling * w.columns));
+              w.blocks[w.fill_index].begin() + static_cast<std::ptrdiff_t>(w.filling * w.columns));
     ++w.filling;
   }
   ++w.rows;
