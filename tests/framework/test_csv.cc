@@ -239,11 +239,12 @@ TEST_F(CsvTest, LongFileStreamsThroughAFixedBuffer) {
   CsvReadOptions opt;
   opt.buffer_bytes = 4096;
   CsvReader r(p, opt);
-  const long rss_before = resident_kib();
+  long rss_before = 0;  // once the first row is in (the read-ahead thread has started)
   double sum_i = 0.0, sum_half = 0.0, last_progress = 0.0;
   bool progress_monotonic = true;
   std::int64_t count = 0;
   while (r.next()) {
+    if (count == 0) rss_before = resident_kib();
     EXPECT_EQ(r.value(1), double(count)) << count;  // cheap: fails only on a bug
     sum_i += r.value(1);
     sum_half += r.value(2);
