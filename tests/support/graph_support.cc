@@ -1,7 +1,6 @@
 // Graphs from the static registry, run-report lookup and the hybrid pipeline YAML.
-#include "fusegraph_test_support.hpp"
-
 #include "fusegraph/plugin.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fusegraph::test_support {
 
