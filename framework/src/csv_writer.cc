@@ -12,6 +12,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -64,6 +66,10 @@ struct CsvWriter::Impl {
   std::size_t len = 0;
   std::int64_t rows = 0;
   std::int64_t written_back = 0;  // file bytes whose write-back was started
+  // Per column: the last value formatted (its bits; a NaN pattern matches no number) and text.
+  std::vector<std::uint64_t> above_bits;
+  std::vector<std::uint8_t> above_size;
+  std::unique_ptr<char[]> above_text;  // columns × kMaxCellChars
   bool committed = false;
 
   // Write-behind: blocks head, head+1, ... (mod kRowBlocks) are queued, `queued` of them; the
@@ -136,6 +142,9 @@ struct CsvWriter::Impl {
   }
 
   /// Formats rows of `columns` values into the buffer, writing it out when full.
+  /// Formats rows of `columns` values into the buffer, writing it out when full. A value equal
+  /// to the one above it (a bias between updates, a flag) copies that cell's text instead of
+  /// converting again: a conversion costs ~35 ns, the copy a few.
   void format(const double* values, std::size_t n_rows) {
     for (std::size_t r = 0; r < n_rows; ++r, values += columns) {
       if (cap - len < columns * kMaxCellChars + 1) flush();
@@ -145,10 +154,20 @@ struct CsvWriter::Impl {
         if (i > 0) *p++ = opt.delimiter;
         const double v = values[i];
         if (std::isnan(v)) continue;  // missing: empty cell
+        const auto bits = std::bit_cast<std::uint64_t>(v);
+        char* const cached = above_text.get() + i * kMaxCellChars;
+        if (bits == above_bits[i]) {
+          std::memcpy(p, cached, kMaxCellChars);  // room: checked for the whole row above
+          p += above_size[i];
+          continue;
+        }
         const auto result =
             opt.precision == 0
                 ? std::to_chars(p, end, v)
                 : std::to_chars(p, end, v, std::chars_format::general, opt.precision);
+        above_bits[i] = bits;
+        above_size[i] = static_cast<std::uint8_t>(result.ptr - p);
+        std::memcpy(cached, p, above_size[i]);
         p = result.ptr;
       }
       *p++ = '\n';
@@ -290,6 +309,10 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
     gzbuffer(w.gz, 256 * 1024);
   }
   w.cap = std::max(options.buffer_bytes, w.columns * kMaxCellChars + 2);
+  w.above_bits.assign(w.columns,
+                      std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN()));
+  w.above_size.assign(w.columns, 0);
+  w.above_text = std::make_unique<char[]>(w.columns * kMaxCellChars);
   w.buf = std::make_unique<char[]>(w.cap);
   std::string line;
   for (std::size_t i = 0; i < header.size(); ++i) {

@@ -86,6 +86,40 @@ TEST_F(CsvTest, WriterFormatsMissingAsEmptyAndHonoursPrecision) {
   EXPECT_THROW(w.commit(), CsvError);
 }
 
+TEST_F(CsvTest, RepeatedValuesAreWrittenAsTheirOwnText) {
+  // The writer copies a cell's text when the value equals the one above it; the file must read
+  // exactly as if every cell were converted: compare with std::to_chars cell by cell.
+  const double nan = std::nan("");
+  const std::vector<std::vector<double>> rows = {{0.1, 0.0, -0.0, 1e-300, nan},
+                                                 {0.1, -0.0, -0.0, 1e-300, 2.5},
+                                                 {0.1, 0.0, 0.0, nan, 2.5},
+                                                 {0.30000000000000004, 0.0, 0.0, 1e-300, 2.5},
+                                                 {0.1, 123456789.125, 0.0, 1e-300, 0.1},
+                                                 {0.1, 123456789.125, 7.0, 1e-300, 0.1}};
+  for (const bool behind : {true, false}) {
+    const std::string p = (dir_ / (behind ? "a.csv" : "b.csv")).string();
+    CsvWriteOptions opt;
+    opt.write_behind = behind;
+    std::string expected = "a,b,c,d,e\n";
+    {
+      CsvWriter w(p, {"a", "b", "c", "d", "e"}, opt);
+      for (int k = 0; k < 3000; ++k) {  // several blocks of rows
+        const auto& row = rows[static_cast<std::size_t>(k * 7 % 11 % 6)];
+        w.write_row(row);
+        for (std::size_t i = 0; i < row.size(); ++i) {
+          if (i > 0) expected += ',';
+          if (std::isnan(row[i])) continue;
+          char text[32];
+          expected.append(text, std::to_chars(text, text + 32, row[i]).ptr);
+        }
+        expected += '\n';
+      }
+      w.commit();
+    }
+    EXPECT_TRUE(slurp(p) == expected) << (behind ? "write_behind" : "inline");
+  }
+}
+
 TEST_F(CsvTest, UncommittedWriterLeavesNoFileAndKeepsAnExistingOne) {
   const std::string p = (dir_ / "out.csv").string();
   {
