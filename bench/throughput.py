@@ -11,6 +11,10 @@ and prints samples per second by wall-clock and by CPU time (user + system) and 
 memory. The long logs go to a temporary folder (never the repository) and are removed after.
 
   bench/throughput.py [--fusegraph build/bin/fusegraph] [--trial 07] [--copies 40] [--runs 3]
+                      [--baseline OTHER/bin/fusegraph]
+
+--baseline measures another build (e.g. an older commit's) on the same inputs, run for run
+interleaved with --fusegraph so that both see the same machine load.
 """
 import argparse
 import gzip
@@ -60,13 +64,19 @@ def run_once(fusegraph, log, out):
     return wall_s, cpu_s, rss_mb
 
 
-def measure(name, fusegraph, log, samples, out, runs):
-    results = [run_once(fusegraph, log, out) for _ in range(runs)]
-    wall = min(r[0] for r in results)
-    cpu = min(r[1] for r in results)
-    rss = max(r[2] for r in results)
-    print("| %s | %d | %.3f | %.3f | %.2f | %.2f | %.1f |" %
-          (name, samples, wall, cpu, samples / wall / 1e6, samples / cpu / 1e6, rss), flush=True)
+def measure(name, builds, log, samples, out, runs):
+    results = {label: [] for label, _ in builds}
+    for _ in range(runs):
+        for label, fusegraph in builds:
+            results[label].append(run_once(fusegraph, log, out))
+    for label, _ in builds:
+        r = results[label]
+        wall = min(x[0] for x in r)
+        cpu = min(x[1] for x in r)
+        rss = max(x[2] for x in r)
+        print("| %s | %s | %d | %.3f | %.3f | %.2f | %.2f | %.1f |" %
+              (name, label, samples, wall, cpu, samples / wall / 1e6, samples / cpu / 1e6, rss),
+              flush=True)
 
 
 def main():
@@ -75,7 +85,9 @@ def main():
     ap.add_argument("--trial", default="07", help="BROAD trial number (file name prefix)")
     ap.add_argument("--copies", type=int, default=40, help="replicas in the long log")
     ap.add_argument("--runs", type=int, default=3, help="runs per case (best wall/CPU, max RSS)")
+    ap.add_argument("--baseline", help="another fusegraph binary to measure alongside")
     a = ap.parse_args()
+    builds = [("this build", a.fusegraph)] + ([("baseline", a.baseline)] if a.baseline else [])
     if not os.path.isdir(BROAD):
         sys.exit("BROAD data not found at %s (../shared/data/broad)" % BROAD)
     trial = next(os.path.join(BROAD, f) for f in sorted(os.listdir(BROAD))
@@ -89,12 +101,12 @@ def main():
         long_rows = replicate(trial, a.copies, long_csv)
         with open(long_csv, "rb") as src, gzip.open(long_csv + ".gz", "wb", 6) as dst:
             shutil.copyfileobj(src, dst, 1 << 20)
-        print("| input | samples | wall (s) | CPU (s) | M samples/s (wall) | "
+        print("| input | build | samples | wall (s) | CPU (s) | M samples/s (wall) | "
               "M samples/s (CPU) | peak RSS (MB) |")
-        print("|---|---:|---:|---:|---:|---:|---:|")
-        measure("BROAD " + os.path.basename(trial), a.fusegraph, trial, trial_rows, out, a.runs)
-        measure("%d× trial, plain .csv" % a.copies, a.fusegraph, long_csv, long_rows, out, a.runs)
-        measure("%d× trial, .csv.gz" % a.copies, a.fusegraph, long_csv + ".gz", long_rows, out,
+        print("|---|---|---:|---:|---:|---:|---:|---:|")
+        measure("BROAD " + os.path.basename(trial), builds, trial, trial_rows, out, a.runs)
+        measure("%d× trial, plain .csv" % a.copies, builds, long_csv, long_rows, out, a.runs)
+        measure("%d× trial, .csv.gz" % a.copies, builds, long_csv + ".gz", long_rows, out,
                 a.runs)
         print("\nload average while measuring: %.1f %.1f %.1f (on %d cores)" %
               (os.getloadavg() + (os.cpu_count(),)))
