@@ -285,10 +285,15 @@ TEST_F(CsvTest, LongGzipFileStreamsInConstantMemory) {
   const std::string p = (dir_ / "big.csv.gz").string();
   {
     CsvWriter w(p, {"t", "i", "x", "y", "z"});
+    std::vector<double> row(5);
+    long rss_writing = 0;
     for (int i = 0; i < kRows; ++i) {
-      w.write_row(std::vector<double>{i * 0.005, double(i), std::sin(i * 1e-3), 9.81, -1.5});
+      row = {i * 0.005, double(i), std::sin(i * 1e-3), 9.81, -1.5};
+      w.write_row(row);
+      if (i == kRows / 10) rss_writing = resident_kib();
     }
     w.commit();
+    EXPECT_LT(resident_kib() - rss_writing, 256) << "the writer's memory grew with the rows";
   }
   CsvReader r(p);
   ASSERT_TRUE(r.next());

@@ -74,7 +74,8 @@ struct CsvReadOptions {
   bool skip_bad_rows = false;
   /// A file with a header but no data rows is not an error.
   bool allow_empty = false;
-  /// The fixed read buffer; also the longest line accepted. At least 64 bytes.
+  /// The size of each of the three read blocks; also the longest line accepted. 64 bytes to
+  /// 1 GiB.
   std::size_t buffer_bytes = std::size_t{256} * 1024;
   char delimiter = ',';
   /// Decompress, split and parse on a second thread, up to two buffers ahead of next(). Errors
