@@ -243,7 +243,7 @@ class Builder {
                                 std::to_string(prev.where.line) + ")");
         }
       }
-      detail::GraphAccess::bind(*i->input, &detail::GraphAccess::storage(*o->output), o->type);
+      detail::GraphAccess::bind(*i->input, *o->output, o->type);
       g_->connections.push_back(c);
     }
   }

@@ -15,9 +15,10 @@ namespace detail {
 struct GraphAccess {
   static void set_name(Node& n, const std::string& name) { n.name_ = name; }
   static PortValue& storage(OutputPortBase& p) { return p.value_; }
-  static void bind(InputPortBase& in, const PortValue* v, const PortType& t) {
-    in.value_ = v;
+  static void bind(InputPortBase& in, OutputPortBase& out, const PortType& t) {
+    in.value_ = &out.value_;
     in.type_ = t;
+    ++out.readers_;
   }
   static void set_type(InputPortBase& in, const PortType& t) { in.type_ = t; }
 };

@@ -112,10 +112,14 @@ class OutputPortBase {
     value_.stamp = stamp;
   }
   const PortValue& storage() const { return value_; }
+  /// True once the graph has connected at least one input to this output (fixed before start()).
+  /// A node may skip computing an output that nobody reads.
+  bool connected() const { return readers_ > 0; }
 
  protected:
   friend struct detail::GraphAccess;
   PortValue value_;
+  int readers_ = 0;
 };
 
 template <int N>
