@@ -100,7 +100,8 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
     const double e = accel.norm() - g_hat_;
     out_.innovation = e;
     raw = e * e <= config_.kappa * config_.kappa * s;  // covariance test, §5.3
-    if (config_.gyro_gate > 0.0) raw = raw && gyro_ok && gyro->norm() < config_.gyro_gate;
+    if (config_.gyro_gate > 0.0)
+      raw = raw && gyro_ok && gyro->squaredNorm() < config_.gyro_gate * config_.gyro_gate;
     if (config_.vector_test && gyro_ok) {
       const bool vector_ok = vector_test(accel, *gyro, g_hat_);
       raw = raw && vector_ok;

@@ -122,13 +122,14 @@ void GravityMonitorNode::step(const Tick& tick) {
   const GravityMonitorOutput& o = monitor_.step(accel, have_gyro ? &gyro : nullptr);
   qri_samples_ += o.qri;
   gamma_f_zero_ += !o.gamma_f;
-  qri_out_.set(o.qri ? 1.0 : 0.0, t);
-  gamma_f_out_.set(o.gamma_f ? 1.0 : 0.0, t);
-  raw_out_.set(o.raw ? 1.0 : 0.0, t);
-  g_out_.set(o.g_hat, t);
-  innovation_out_.set(o.innovation, t);
-  s_out_.set(o.s, t);
-  d2_out_.set(o.mahalanobis, t);
+  // Only the outputs something reads (fixed at start()).
+  if (qri_out_.connected()) qri_out_.set(o.qri ? 1.0 : 0.0, t);
+  if (gamma_f_out_.connected()) gamma_f_out_.set(o.gamma_f ? 1.0 : 0.0, t);
+  if (raw_out_.connected()) raw_out_.set(o.raw ? 1.0 : 0.0, t);
+  if (g_out_.connected()) g_out_.set(o.g_hat, t);
+  if (innovation_out_.connected()) innovation_out_.set(o.innovation, t);
+  if (s_out_.connected()) s_out_.set(o.s, t);
+  if (d2_out_.connected()) d2_out_.set(o.mahalanobis, t);
 }
 
 void GravityMonitorNode::report(Report& r) const {

@@ -76,6 +76,43 @@ inline Eigen::Vector3d matrix_to_euler(const Eigen::Matrix3d& r) {
   return {fast_math::atan2(r(2, 1), r(2, 2)), pitch, fast_math::atan2(r(1, 0), r(0, 0))};
 }
 
+/// The five entries of R(q) (sensor→world) that the ZYX angles need: r00, r10 (yaw) and the last
+/// row r20, r21, r22 (roll, pitch). Same arithmetic as Eigen's toRotationMatrix (bit-equal).
+struct ZyxEntries {
+  double r00, r10, r20, r21, r22;
+};
+inline ZyxEntries zyx_entries(const Eigen::Quaterniond& q) {
+  const double tx = 2.0 * q.x(), ty = 2.0 * q.y(), tz = 2.0 * q.z();
+  return {1.0 - (ty * q.y() + tz * q.z()), ty * q.x() + tz * q.w(), tz * q.x() - ty * q.w(),
+          tz * q.y() + tx * q.w(), 1.0 - (tx * q.x() + ty * q.y())};
+}
+
+/// matrix_to_euler(q.toRotationMatrix()) from the five entries (the gimbal-lock case rebuilds R).
+inline Eigen::Vector3d euler_from_entries(const ZyxEntries& r, const Eigen::Quaterniond& q) {
+  const double cos_pitch = std::sqrt(r.r00 * r.r00 + r.r10 * r.r10);
+  if (cos_pitch < 1e-12) return matrix_to_euler(q.toRotationMatrix());
+  return {fast_math::atan2(r.r21, r.r22), fast_math::atan2(-r.r20, cos_pitch),
+          fast_math::atan2(r.r10, r.r00)};
+}
+
+/// rotation::roll_pitch_trig(R) from the last row of a rotation matrix (|row| = 1 to rounding):
+/// one division instead of four; the gimbal-lock case (cos θ2 ≈ 0) defers to rotation::.
+inline rotation::RollPitchTrig<double> roll_pitch_trig(const ZyxEntries& r,
+                                                       const Eigen::Quaterniond& q) {
+  const double c2_sq = r.r21 * r.r21 + r.r22 * r.r22;
+  if (!(c2_sq >= 1e-24)) return rotation::roll_pitch_trig(q.toRotationMatrix());
+  const double c2 = std::sqrt(c2_sq);
+  const double inv_c2 = 1.0 / c2;
+  const double inv_n = 1.0 / std::sqrt(r.r20 * r.r20 + c2_sq);  // 1 for an exact rotation
+  rotation::RollPitchTrig<double> t{r.r21 * inv_c2, r.r22 * inv_c2, -r.r20 * inv_n, c2 * inv_n};
+  static const double s_max = std::sin(rotation::kMaxPitch), c_max = std::cos(rotation::kMaxPitch);
+  if (t.c2 < c_max) {  // |θ2| > kMaxPitch: clamp like rotation::clamp_pitch
+    t.s2 = t.s2 < 0.0 ? -s_max : s_max;
+    t.c2 = c_max;
+  }
+  return t;
+}
+
 /// rotation::tilt_from_specific_force with fast_math::atan2 (ALGORITHM §1.3).
 inline Eigen::Vector2d tilt_from_specific_force(const Eigen::Vector3d& f) {
   return {fast_math::atan2(f[1], f[2]),
@@ -104,7 +141,7 @@ inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
                             (1.0 - h2 * (1.0 / 42.0) *
                                        (1.0 - h2 * (1.0 / 72.0) * (1.0 - h2 * (1.0 / 110.0))))));
   Eigen::Quaterniond out = q * Eigen::Quaterniond(w, k * phi[0], k * phi[1], k * phi[2]);
-  out.coeffs() /= out.coeffs().norm();
+  out.coeffs() *= 1.0 / out.coeffs().norm();  // one division, not four
   return out;
 }
 

@@ -61,6 +61,34 @@ void symmetrize(Eigen::MatrixBase<Derived>& p) {
     }
 }
 
+/// A Σ Aᵀ for a 2×3 A and a symmetric 3×3 Σ (a noise covariance mapped to two outputs, e.g.
+/// J Σ_a Jᵀ or E_12 Σ_ω E_12ᵀ; ALGORITHM §5.4, §5.5). Symmetric by construction. `diagonal`
+/// (Σ known to be diagonal, the usual case) skips the off-diagonal terms: 18 flops instead of 45.
+inline Eigen::Matrix2d project_covariance(const Eigen::Matrix<double, 2, 3>& a,
+                                          const Eigen::Matrix3d& sigma, bool diagonal) {
+  Eigen::Matrix2d r;
+  if (diagonal) {
+    const Eigen::Vector3d d = sigma.diagonal();
+    r(0, 0) = a(0, 0) * a(0, 0) * d(0) + a(0, 1) * a(0, 1) * d(1) + a(0, 2) * a(0, 2) * d(2);
+    r(0, 1) = a(0, 0) * a(1, 0) * d(0) + a(0, 1) * a(1, 1) * d(1) + a(0, 2) * a(1, 2) * d(2);
+    r(1, 1) = a(1, 0) * a(1, 0) * d(0) + a(1, 1) * a(1, 1) * d(1) + a(1, 2) * a(1, 2) * d(2);
+  } else {
+    const Eigen::Vector3d u = sigma * a.row(0).transpose();
+    const Eigen::Vector3d w = sigma * a.row(1).transpose();
+    r(0, 0) = a.row(0).dot(u);
+    r(0, 1) = a.row(1).dot(u);
+    r(1, 1) = a.row(1).dot(w);
+  }
+  r(1, 0) = r(0, 1);
+  return r;
+}
+
+/// True when every off-diagonal entry of m is zero.
+inline bool is_diagonal(const Eigen::Matrix3d& m) {
+  return m(0, 1) == 0.0 && m(0, 2) == 0.0 && m(1, 0) == 0.0 && m(1, 2) == 0.0 && m(2, 0) == 0.0 &&
+         m(2, 1) == 0.0;
+}
+
 /// Temporaries and diagnostics for an N-state, M-measurement Kalman filter.
 template <int N, int M>
 class KalmanWorkspace {

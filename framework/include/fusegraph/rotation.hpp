@@ -213,11 +213,12 @@ inline RollPitchTrig<double> roll_pitch_trig(const Mat3<double>& r) {
 /// E(θ) from RollPitchTrig (ALGORITHM §1.2).
 template <typename T>
 Mat3<T> euler_rate_matrix(const RollPitchTrig<T>& t) {
-  const T t2 = t.s2 / t.c2;
+  const T inv_c2 = T(1) / t.c2;  // one division (this runs every sample)
+  const T t2 = t.s2 * inv_c2;
   Mat3<T> m;
   m << T(1), t.s1 * t2, t.c1 * t2,  //
       T(0), t.c1, -t.s1,            //
-      T(0), t.s1 / t.c2, t.c1 / t.c2;
+      T(0), t.s1 * inv_c2, t.c1 * inv_c2;
   return m;
 }
 
@@ -281,10 +282,11 @@ Vec2<T> tilt_from_specific_force(const Vec3<T>& f) {
 /// Used for the tilt covariance R_tilt = J Σ_a Jᵀ.
 template <typename T>
 Eigen::Matrix<T, 2, 3> tilt_jacobian(const RollPitchTrig<T>& t, double gravity) {
-  const T g(gravity);
+  const double inv_g = 1.0 / gravity;
+  const T inv_gc2 = T(inv_g) / t.c2;  // one division (this runs every sample)
   Eigen::Matrix<T, 2, 3> j;
-  j << T(0), t.c1 / (g * t.c2), -t.s1 / (g * t.c2),  //
-      -t.c2 / g, -t.s2 * t.s1 / g, -t.s2 * t.c1 / g;
+  j << T(0), t.c1 * inv_gc2, -t.s1 * inv_gc2,  //
+      -t.c2 * inv_g, -t.s2 * t.s1 * inv_g, -t.s2 * t.c1 * inv_g;
   return j;
 }
 
