@@ -12,10 +12,17 @@ namespace fusegraph::hybrid {
 using rotation::kMaxPitch;
 using rotation::wrap_angle;
 
-void AngleFilter::reset() { initialize(Eigen::Vector3d::Zero()); }
+void AngleFilter::reset() {
+  gyro_diagonal_ = kalman::is_diagonal(config_.sigma_gyro);
+  accel_diagonal_ = kalman::is_diagonal(config_.sigma_accel);
+  const double qs = config_.sigma_qs / config_.gravity;
+  qs2_ = qs * qs;
+  initialize(Eigen::Vector3d::Zero());
+}
 
 void AngleFilter::initialize(const Eigen::Vector3d& euler) {
   euler_ = euler;
+  roll_pitch_known_ = yaw_known_ = true;
   if (config_.propagation == Propagation::kEuler) {
     euler_(1) = std::clamp(euler_(1), -kMaxPitch, kMaxPitch);
   }
@@ -33,9 +40,17 @@ void AngleFilter::initialize(const Eigen::Vector3d& euler) {
 
 void AngleFilter::sync_quaternion() { q_ = rotation::euler_to_quaternion<double>(euler_); }
 
+void AngleFilter::resolve_euler() const {
+  const fast_math::ZyxEntries r = fast_math::zyx_entries(q_);
+  const Eigen::Vector3d e = fast_math::euler_from_entries(r, q_);
+  if (!roll_pitch_known_) euler_.head<2>() = e.head<2>();
+  if (!yaw_known_) euler_(2) = e(2);
+  roll_pitch_known_ = yaw_known_ = true;
+}
+
 void AngleFilter::finish_step() {
   if (config_.propagation == Propagation::kExact) {
-    trig_ = rotation::roll_pitch_trig(q_.toRotationMatrix());
+    trig_ = fast_math::roll_pitch_trig(fast_math::zyx_entries(q_), q_);
   } else {
     trig_ = rotation::roll_pitch_trig<double>(euler_);
   }
@@ -70,10 +85,14 @@ void AngleFilter::apply_roll_pitch_correction(const Eigen::Vector2d& delta) {
   double ca, sa, cb, sb;
   half_angle(delta(1), ca, sa);  // δ2 about Rx(−θ1)·ŷ = (0, cosθ1, −sinθ1)
   half_angle(delta(0), cb, sb);  // δ1 about x̂
-  const Eigen::Quaterniond qa(ca, 0.0, sa * trig_pred_.c1, -sa * trig_pred_.s1);
-  const Eigen::Quaterniond qb(cb, sb, 0.0, 0.0);
-  q_ = q_ * qa * qb;
-  q_.normalize();
+  // q ⊗ qa ⊗ qb written out with the zero components of qa = (ca, 0, a2, a3), qb = (cb, sb, 0, 0).
+  const double a2 = sa * trig_pred_.c1, a3 = -sa * trig_pred_.s1;
+  const double w = q_.w(), x = q_.x(), y = q_.y(), z = q_.z();
+  const double w1 = w * ca - y * a2 - z * a3, x1 = x * ca + y * a3 - z * a2;
+  const double y1 = w * a2 - x * a3 + y * ca, z1 = w * a3 + x * a2 + z * ca;
+  const Eigen::Vector4d c(x1 * cb + w1 * sb, y1 * cb + z1 * sb, z1 * cb - y1 * sb,
+                          w1 * cb - x1 * sb);  // Eigen's (x, y, z, w) order
+  q_.coeffs() = c * (1.0 / c.norm());
 }
 
 void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,
@@ -83,9 +102,8 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
     // Exact attitude propagation (ALGORITHM §13.2): quaternion exponential of ω_c·T.
     // fast_math: the same functions without libm trigonometry (results equal to rounding).
     q_ = fast_math::propagate_attitude(q_, omega_c, t);
-    const Eigen::Matrix3d r = q_.toRotationMatrix();
-    euler_ = fast_math::matrix_to_euler(r);
-    trig_pred_ = rotation::roll_pitch_trig(r);
+    trig_pred_ = fast_math::roll_pitch_trig(fast_math::zyx_entries(q_), q_);
+    roll_pitch_known_ = yaw_known_ = false;  // computed from q when needed
   } else {
     // The seed's forward-Euler Euler-angle update (§1.2, §5.5): θ⁺ = θ + T·E(θ̄)·ω_c.
     euler_ += t * (e * omega_c);
@@ -95,8 +113,8 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
     sync_quaternion();
   }
   // Q_θ = T²·[(E Σ_ω Eᵀ)_12 + P_d + σ_fl² I]  (ALGORITHM §5.5)
-  const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
-  Eigen::Matrix2d q = e12 * config_.sigma_gyro * e12.transpose() + p_d;
+  Eigen::Matrix2d q =
+      kalman::project_covariance(e.topRows<2>(), config_.sigma_gyro, gyro_diagonal_) + p_d;
   q.diagonal().array() += config_.sigma_floor * config_.sigma_floor;
   p_ += (t * t) * q;
   kalman::symmetrize(p_);
@@ -104,9 +122,19 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
 
 bool AngleFilter::update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double, 2, 3>& j) {
   // R_θ = J Σ_a Jᵀ + (σ_qs/g)² I  (ALGORITHM §5.5)
-  Eigen::Matrix2d r = j * config_.sigma_accel * j.transpose();
-  const double qs = config_.sigma_qs / config_.gravity;
-  r.diagonal().array() += qs * qs;
+  Eigen::Matrix2d r = kalman::project_covariance(j, config_.sigma_accel, accel_diagonal_);
+  r.diagonal().array() += qs2_;
+  if (!roll_pitch_known_) {  // the predicted roll and pitch (ZYX of q⁻)
+    const fast_math::ZyxEntries q_rows = fast_math::zyx_entries(q_);
+    const double cos_pitch = std::sqrt(q_rows.r00 * q_rows.r00 + q_rows.r10 * q_rows.r10);
+    if (cos_pitch < 1e-12) {
+      resolve_euler();  // gimbal lock: matrix_to_euler's rule
+    } else {
+      euler_(0) = fast_math::atan2(q_rows.r21, q_rows.r22);
+      euler_(1) = fast_math::atan2(-q_rows.r20, cos_pitch);
+      roll_pitch_known_ = true;
+    }
+  }
   Eigen::Vector2d x = euler_.head<2>();
   const Eigen::Vector2d e(wrap_small(tilt(0) - x(0)), tilt(1) - x(1));
   innovation_ = e;
@@ -120,7 +148,7 @@ bool AngleFilter::update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double
   if (e.allFinite() && s.allFinite() && s(0, 0) > 0.0 && s(1, 1) > 0.0 && det > 0.0) {
     Eigen::Matrix2d s_inv;
     s_inv << s(1, 1), -s(0, 1), -s(0, 1), s(0, 0);
-    s_inv /= det;
+    s_inv *= 1.0 / det;
     const Eigen::Matrix2d k = p_ * s_inv;
     const Eigen::Vector2d dx = k * e;
     const double nis = e.dot(s_inv * e);

@@ -49,6 +49,9 @@ class AngleFilter {
     config_ = config;
     reset();
   }
+  /// Σ_ω, Σ_a diagonal (the usual case; R_θ and Q_θ then skip the zero terms).
+  bool gyro_diagonal() const { return gyro_diagonal_; }
+  bool accel_diagonal() const { return accel_diagonal_; }
   /// θ = 0, P = p0·I.
   void reset();
   /// Sets the attitude (roll, pitch, yaw) and P = p0·I.
@@ -63,7 +66,12 @@ class AngleFilter {
   /// γ_θ = 0: no update this step.
   void skip();
 
-  const Eigen::Vector3d& euler() const { return euler_; }
+  /// Roll, pitch, yaw (rad). Exact mode computes them from q on demand (atan2 is the dearest
+  /// part of a step, and a pipeline that reads the quaternion never needs them).
+  const Eigen::Vector3d& euler() const {
+    if (!roll_pitch_known_ || !yaw_known_) resolve_euler();
+    return euler_;
+  }
   /// sin/cos of roll and (clamped) pitch of the a-posteriori attitude: the linearisation point
   /// θ̄ of the next step (E, E⁻¹, J are built from it without further trigonometry).
   const rotation::RollPitchTrig<double>& trig() const { return trig_; }
@@ -80,11 +88,15 @@ class AngleFilter {
  private:
   void sync_quaternion();
   void finish_step();
+  void resolve_euler() const;  // fills the unknown parts of euler_ from q (exact mode)
   // Exact mode: q ← q ⊗ [qx(−θ1) qy(δ2) qx(θ1)] ⊗ qx(δ1), whose ZYX angles are exactly
   // (θ1 + δ1, θ2 + δ2, θ3): the F3 roll/pitch correction without rebuilding q from angles.
   void apply_roll_pitch_correction(const Eigen::Vector2d& delta);
   AngleFilterConfig config_;
-  Eigen::Vector3d euler_ = Eigen::Vector3d::Zero();
+  // Exact mode: q is the state; euler_ caches its ZYX angles. After a prediction neither part is
+  // known; after an update roll and pitch are (the corrected values), yaw is not.
+  mutable Eigen::Vector3d euler_ = Eigen::Vector3d::Zero();
+  mutable bool roll_pitch_known_ = true, yaw_known_ = true;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   rotation::RollPitchTrig<double> trig_{0.0, 1.0, 0.0, 1.0};
   rotation::RollPitchTrig<double> trig_pred_{0.0, 1.0, 0.0, 1.0};  // of θ⁻ (exact mode)
@@ -94,6 +106,8 @@ class AngleFilter {
   Eigen::Matrix2d gain_ = Eigen::Matrix2d::Zero();
   double nis_ = 0.0;
   bool updated_ = false;
+  bool gyro_diagonal_ = true, accel_diagonal_ = true;
+  double qs2_ = 0.0;  // (σ_qs/g)², rad²
   std::int64_t refused_ = 0;
 };
 

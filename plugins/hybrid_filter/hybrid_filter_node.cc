@@ -22,6 +22,16 @@ Eigen::Matrix3d sensor_covariance(const Params& p, const std::string& key, doubl
   return m;
 }
 
+template <int N, typename Value>
+void publish_if(OutputPort<N>& port, bool updated, const Value& v, double t) {
+  if (!port.connected()) return;
+  if (updated) {
+    port.set(v, t);
+  } else {
+    port.invalidate(t);
+  }
+}
+
 }  // namespace
 
 void HybridFilterNode::configure(const Params& p, Ports& ports) {
@@ -132,11 +142,13 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
   ports.output("gyro_bias", types::kVector3, bias_out_, "body-rate correction, rad/s");
   ports.output("P_theta", types::covariance(2), p_theta_out_, "F3 covariance, rad²");
   ports.output("P_drift", types::covariance(2), p_drift_out_, "F2 covariance, (rad/s)²");
-  ports.output("innovation", types::vector(2), innovation_out_, "F3 innovation, rad");
+  ports.output("innovation", types::vector(2), innovation_out_,
+               "F3 innovation, rad (invalid when no update)");
   ports.output("S", types::covariance(2), s_out_, "F3 innovation covariance, rad²");
-  ports.output("nis", types::kScalar, nis_out_, "F3 NIS (0 when no update)");
-  ports.output("drift_innovation", types::vector(2), drift_innovation_out_, "F2 innovation, rad/s");
-  ports.output("drift_nis", types::kScalar, drift_nis_out_, "F2 NIS (0 when no update)");
+  ports.output("nis", types::kScalar, nis_out_, "F3 NIS (invalid when no update)");
+  ports.output("drift_innovation", types::vector(2), drift_innovation_out_,
+               "F2 innovation, rad/s (invalid when no update)");
+  ports.output("drift_nis", types::kScalar, drift_nis_out_, "F2 NIS (invalid when no update)");
   ports.output("gamma_theta", types::kFlag, gamma_theta_out_, "γ_θ: F3 updated");
   ports.output("gamma_d", types::kFlag, gamma_d_out_, "γ_d: F2 updated");
   ports.output("gamma_f_used", types::kFlag, gamma_f_out_, "γ_f used (0: forgetting)");
@@ -152,6 +164,7 @@ void HybridFilterNode::start() {
       gamma_aew_in_.connected() && !rate_in_.connected()) {
     throw std::runtime_error(name() + ": drift_measurement: seed needs the 'rate' input");
   }
+  config_.publish_euler = euler_out_.connected();
   estimator_.configure(config_);
   // Connections are fixed once the graph starts: look them up here, not in every step().
   gamma_f_connected_ = gamma_f_in_.connected();
@@ -188,22 +201,24 @@ void HybridFilterNode::step(const Tick& tick) {
   gamma_d_ += o.gamma_d;
   forgetting_ += !o.gamma_f;
   const double t = gyro_in_.valid() ? gyro_in_.stamp() : tick.time;
-  euler_out_.set(o.euler, t);
-  quaternion_out_.set(o.quaternion, t);
-  drift_out_.set(o.drift, t);
-  bias_out_.set(o.gyro_bias, t);
-  p_theta_out_.set(o.p_theta.reshaped<Eigen::RowMajor>(), t);
-  p_drift_out_.set(o.p_drift.reshaped<Eigen::RowMajor>(), t);
-  innovation_out_.set(o.innovation, t);
-  s_out_.set(o.s.reshaped<Eigen::RowMajor>(), t);
-  nis_out_.set(o.nis, t);
-  drift_innovation_out_.set(o.drift_innovation, t);
-  drift_nis_out_.set(o.drift_nis, t);
-  gamma_theta_out_.set(o.gamma_theta ? 1.0 : 0.0, t);
-  gamma_d_out_.set(o.gamma_d ? 1.0 : 0.0, t);
-  gamma_f_out_.set(o.gamma_f ? 1.0 : 0.0, t);
-  gamma_aew_out_.set(o.gamma_aew ? 1.0 : 0.0, t);
-  window_out_.set(static_cast<double>(o.window), t);
+  // Only the outputs something reads (fixed at start(); most pipelines read two or three).
+  if (euler_out_.connected()) euler_out_.set(o.euler, t);
+  if (quaternion_out_.connected()) quaternion_out_.set(o.quaternion, t);
+  if (drift_out_.connected()) drift_out_.set(o.drift, t);
+  if (bias_out_.connected()) bias_out_.set(o.gyro_bias, t);
+  if (p_theta_out_.connected()) p_theta_out_.set(o.p_theta.reshaped<Eigen::RowMajor>(), t);
+  if (p_drift_out_.connected()) p_drift_out_.set(o.p_drift.reshaped<Eigen::RowMajor>(), t);
+  // Innovations and NIS exist only for an update: invalid (an empty CSV cell) otherwise.
+  publish_if(innovation_out_, o.gamma_theta, o.innovation, t);
+  if (s_out_.connected()) s_out_.set(o.s.reshaped<Eigen::RowMajor>(), t);
+  publish_if(nis_out_, o.gamma_theta, o.nis, t);
+  publish_if(drift_innovation_out_, o.gamma_d, o.drift_innovation, t);
+  publish_if(drift_nis_out_, o.gamma_d, o.drift_nis, t);
+  if (gamma_theta_out_.connected()) gamma_theta_out_.set(o.gamma_theta ? 1.0 : 0.0, t);
+  if (gamma_d_out_.connected()) gamma_d_out_.set(o.gamma_d ? 1.0 : 0.0, t);
+  if (gamma_f_out_.connected()) gamma_f_out_.set(o.gamma_f ? 1.0 : 0.0, t);
+  if (gamma_aew_out_.connected()) gamma_aew_out_.set(o.gamma_aew ? 1.0 : 0.0, t);
+  if (window_out_.connected()) window_out_.set(static_cast<double>(o.window), t);
 }
 
 void HybridFilterNode::report(Report& r) const {

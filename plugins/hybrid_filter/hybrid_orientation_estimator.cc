@@ -86,7 +86,7 @@ void HybridOrientationEstimator::finish_rest_initialisation() {
 }
 
 void HybridOrientationEstimator::publish() {
-  out_.euler = angle_.euler();
+  if (config_.publish_euler) out_.euler = angle_.euler();
   out_.quaternion = rot::to_wxyz<double>(angle_.quaternion());
   out_.p_theta = angle_.covariance();
 }
@@ -120,8 +120,10 @@ Eigen::Matrix2d HybridOrientationEstimator::drift_measurement_covariance(
     c_g = (config_.fit == FoawFit::kEnd ? 1.0 : 1.2) / n;
   }
   const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
-  return config_.kappa_r * (c_fit * (j * config_.angle.sigma_accel * j.transpose()) +
-                            c_g * (e12 * config_.angle.sigma_gyro * e12.transpose()));
+  return config_.kappa_r *
+         (c_fit *
+              kalman::project_covariance(j, config_.angle.sigma_accel, angle_.accel_diagonal()) +
+          c_g * kalman::project_covariance(e12, config_.angle.sigma_gyro, angle_.gyro_diagonal()));
 }
 
 const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
@@ -151,7 +153,10 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   // sin/cos (computed once by F3 at the end of the previous step).
   const rot::RollPitchTrig<double>& trig = angle_.trig();
   const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(trig);
-  const Eigen::Matrix<double, 2, 3> j = rot::tilt_jacobian<double>(trig, config_.angle.gravity);
+  // J(θ̄) only for a step that updates F2 or F3.
+  const auto tilt_jacobian = [&] {
+    return rot::tilt_jacobian<double>(trig, config_.angle.gravity);
+  };
 
   const bool standard = config_.mode == HybridMode::kStandard;
   const bool qri = in.qri && accel_ok;
@@ -194,7 +199,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
       const Eigen::Vector2d y_d = config_.drift_measurement == DriftMeasurement::kWindow
                                       ? window_slope(e_ring_, n, config_.fit, config_.period)
                                       : Eigen::Vector2d(r12 - rate);
-      drift_.update(y_d, drift_measurement_covariance(n, j, e), e.topRows<2>());
+      drift_.update(y_d, drift_measurement_covariance(n, tilt_jacobian(), e), e.topRows<2>());
     } else {
       drift_.skip();
     }
@@ -218,7 +223,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   angle_.predict(in.gyro - omega_corr, e, p_d);
   const bool gamma_theta = standard ? accel_ok : qri;
   if (gamma_theta) {
-    angle_.update(tilt, j);
+    angle_.update(tilt, tilt_jacobian());
   } else {
     angle_.skip();
   }

@@ -52,6 +52,7 @@ struct HybridConfig {
   double kappa_r = 2.0;         // κ_R, window-overlap inflation of R_d
   bool internal_window = true;  // run FOAW here when no external window is given
   int init_rest = 0;            // samples of start-up rest used for initialisation; 0 = off
+  bool publish_euler = true;    // false: HybridOutput::euler is not filled (saves three atan2)
 };
 
 struct HybridInput {
@@ -66,7 +67,7 @@ struct HybridInput {
 };
 
 struct HybridOutput {
-  Eigen::Vector3d euler = Eigen::Vector3d::Zero();             // roll, pitch, yaw, rad
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();             // roll, pitch, yaw, rad (†)
   Eigen::Vector4d quaternion = Eigen::Vector4d(1, 0, 0, 0);    // w, x, y, z; sensor→world
   Eigen::Vector2d drift = Eigen::Vector2d::Zero();             // x̂_d, Euler-rate drift, rad/s
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();         // ω_corr, body, rad/s
@@ -81,6 +82,7 @@ struct HybridOutput {
   int window = 0;
   bool initializing = false;
 };
+// (†) Only with HybridConfig::publish_euler; angle_filter().euler() always has them.
 
 class HybridOrientationEstimator {
  public:
