@@ -2,7 +2,8 @@
 // through the graph, one core, data in memory (DESIGN "Performance": pipeline ≤ 300 ns with the
 // default adaptive-window cap, ≤ 100 ns without it). Also FOAW O(N) vs the O(N²) pseudo-code.
 // Graph variants: 0 source only, 1 seed pipeline (monitor + window N = 100 + hybrid), 2 without
-// the window, 3 standard KF, 4/5/6 gravity_monitor / adaptive_window / imu_model alone.
+// the window, 3 standard KF (1–3 end in a node reading the quaternion, or the Euler angles when
+// euler:1), 4/5/6 gravity_monitor / adaptive_window / imu_model alone.
 // Data: the synthetic gait of tests/plugins/hybrid_sim.hpp (quasi-static 40 % of each cycle).
 #include <benchmark/benchmark.h>
 
@@ -133,7 +134,27 @@ void BM_HybridEstimator(benchmark::State& state) {
 }
 BENCHMARK(BM_HybridEstimator)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"variant", "euler"});
 
+// The consumer of the estimate: reads one input (any type) and keeps a checksum, so that a
+// pipeline pays for the outputs a real one reads (nodes skip computing outputs nobody reads).
+class ConsumeNode final : public Node {
+ public:
+  void configure(const Params&, Ports& ports) override {
+    ports.input("in", types::kAny, in_, "the estimate");
+  }
+  void step(const Tick&) override {
+    if (in_.valid()) sum_ += in_.data()[0];
+    benchmark::DoNotOptimize(sum_);
+  }
+
+ private:
+  InputPort<Eigen::Dynamic> in_;
+  double sum_ = 0.0;
+};
+FUSEGRAPH_REGISTER_NODE(ConsumeNode, "bench_consume", "reads the estimate (bench)");
+
 const char* kSourceYaml = "  imu: {type: bench_memory_imu, params: {samples: SAMPLES}}\n";
+// Variants 1–3 end in `sink`, which reads the filter's quaternion (ESTIMATE) or Euler angles.
+const char* kSinkYaml = "  sink: {type: bench_consume}\n";
 
 std::string pipeline(int variant) {
   std::string y = "nodes:\n";
@@ -148,7 +169,8 @@ std::string pipeline(int variant) {
       p.window_params = "N: 100";
       p.hybrid_params = "internal_window: false";
       p.with_window = variant == 1;
-      y += p.nodes() + "connections:\n" + p.connections();
+      y += p.nodes() + kSinkYaml + "connections:\n" + p.connections() +
+           "  - hybrid.ESTIMATE -> sink.in\n";
       break;
     }
     case 4:  // each node alone (subtract variant 0 for the node's own cost)
@@ -163,11 +185,9 @@ std::string pipeline(int variant) {
       y += "  model: {type: imu_model}\nconnections:\n  - imu.raw -> model.raw\n";
       break;
     case 3:  // the standard KF
-      y += R"(  kf: {type: hybrid_filter, params: {mode: standard}}
-connections:
-  - imu.gyro -> kf.gyro
-  - imu.accel -> kf.accel
-)";
+      y += std::string("  kf: {type: hybrid_filter, params: {mode: standard}}\n") + kSinkYaml +
+           "connections:\n  - imu.gyro -> kf.gyro\n  - imu.accel -> kf.accel\n"
+           "  - kf.ESTIMATE -> sink.in\n";
       break;
   }
   return y;
@@ -177,17 +197,17 @@ void BM_GraphPipeline(benchmark::State& state) {
   const long samples = 200000;
   std::string yaml = pipeline(static_cast<int>(state.range(0)));
   yaml.replace(yaml.find("SAMPLES"), 7, std::to_string(samples));
+  if (const auto at = yaml.find("ESTIMATE"); at != std::string::npos)
+    yaml.replace(at, 8, state.range(1) ? "euler" : "quaternion");
   test_support::run_graph_benchmark(state, yaml, samples);
 }
 BENCHMARK(BM_GraphPipeline)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(3)
-    ->Arg(4)
-    ->Arg(5)
-    ->Arg(6)
-    ->ArgName("variant")
+    ->Args({0, 0})
+    ->ArgsProduct({{1, 2, 3}, {0, 1}})
+    ->Args({4, 0})
+    ->Args({5, 0})
+    ->Args({6, 0})
+    ->ArgNames({"variant", "euler"})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
