@@ -6,6 +6,7 @@
 
 #include "fusegraph/graph.hpp"
 #include "fusegraph/plugin.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fusegraph {
 namespace {
@@ -66,19 +67,11 @@ namespace fusegraph {
 namespace {
 
 Graph build(const std::string& connections) {
-  static Registry registry = [] {
-    Registry r;
-    r.add_static(detail::local_manifest());
-    return r;
-  }();
-  GraphOptions o;
-  o.registry = &registry;
-  o.scan_plugins = false;
-  return Graph::from_yaml(
+  return test_support::build_graph(
       "nodes:\n  src: {type: test_three_outputs}\n  s1: {type: test_two_inputs}\n"
       "  s2: {type: test_two_inputs}\nconnections:\n" +
           connections,
-      "ports.yaml", ".", o);
+      ".", {}, "ports.yaml");
 }
 
 std::string connected_outputs(Graph& g) {
