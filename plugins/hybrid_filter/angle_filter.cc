@@ -92,7 +92,7 @@ void AngleFilter::apply_roll_pitch_correction(const Eigen::Vector2d& delta) {
   const double y1 = w * a2 - x * a3 + y * ca, z1 = w * a3 + x * a2 + z * ca;
   const Eigen::Vector4d c(x1 * cb + w1 * sb, y1 * cb + z1 * sb, z1 * cb - y1 * sb,
                           w1 * cb - x1 * sb);  // Eigen's (x, y, z, w) order
-  q_.coeffs() = c * (1.0 / c.norm());
+  q_.coeffs() = fast_math::renormalized(c);
 }
 
 void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,

@@ -119,6 +119,16 @@ inline Eigen::Vector2d tilt_from_specific_force(const Eigen::Vector3d& f) {
           fast_math::atan2(-f[0], std::sqrt(f[1] * f[1] + f[2] * f[2]))};
 }
 
+/// v/|v| for a 4-vector already unit to rounding (a product of unit quaternions): one Newton step
+/// of 1/√x at x = |v|² ≈ 1, v·(3 − |v|²)/2, leaves |v|² − 1 = O(ε²) — three dependent multiplies
+/// on the filter's latency chain instead of a square root and a division. Further from 1 (not
+/// seen from the callers, checked anyway) it divides.
+inline Eigen::Vector4d renormalized(const Eigen::Vector4d& v) {
+  const double n2 = v.squaredNorm();
+  if (std::abs(n2 - 1.0) > 1e-8) return v / std::sqrt(n2);
+  return v * (0.5 * (3.0 - n2));
+}
+
 /// rotation::propagate_attitude (q ⊗ exp(ω·dt), renormalised) without libm for the rotation
 /// angles of one sample: for |ω·dt| < 0.1 rad (20 rad/s at 200 Hz) cos(φ/2) and sin(φ/2)/φ come
 /// from their Taylor series to φ¹⁰ (truncation < (φ/2)¹²/12! < 5e-25); larger angles use
@@ -141,7 +151,7 @@ inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
                             (1.0 - h2 * (1.0 / 42.0) *
                                        (1.0 - h2 * (1.0 / 72.0) * (1.0 - h2 * (1.0 / 110.0))))));
   Eigen::Quaterniond out = q * Eigen::Quaterniond(w, k * phi[0], k * phi[1], k * phi[2]);
-  out.coeffs() *= 1.0 / out.coeffs().norm();  // one division, not four
+  out.coeffs() = renormalized(out.coeffs());
   return out;
 }
 
