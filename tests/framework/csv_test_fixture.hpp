@@ -6,11 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "fusegraph/csv.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fusegraph::csv_test {
 
@@ -18,26 +18,10 @@ namespace fs = std::filesystem;
 
 class CsvTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("fusegraph_csv_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string file(const std::string& name, const std::string& content) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
+    return tmp_.write(name, content);
   }
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string slurp(const std::string& p) { return test_support::read_file(p); }
   /// The message of the CsvError thrown by f, or "" if none.
   template <typename F>
   static std::string error_of(F&& f) {
@@ -54,7 +38,8 @@ class CsvTest : public ::testing::Test {
     return names;
   }
 
-  fs::path dir_;
+  test_support::TempDir tmp_{"fusegraph_csv"};  // a fresh folder per test
+  fs::path dir_ = tmp_.root();
 };
 
 inline std::vector<std::vector<double>> read_all(CsvReader& r) {

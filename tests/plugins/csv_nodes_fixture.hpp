@@ -3,72 +3,30 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "fusegraph/csv.hpp"
 #include "fusegraph/graph.hpp"
+#include "fusegraph_test_support.hpp"
 
 namespace fusegraph::csv_nodes_test {
 
 namespace fs = std::filesystem;
 
-inline Registry& static_registry() {
-  static Registry reg = [] {
-    Registry r;
-    r.add_static(detail::local_manifest());
-    return r;
-  }();
-  return reg;
-}
-
-inline Graph build(const std::string& yaml) {
-  GraphOptions o;
-  o.registry = &static_registry();
-  o.scan_plugins = false;
-  return Graph::from_yaml(yaml, "test.yaml", ".", o);
-}
-
-inline std::int64_t report_count(const RunSummary& s, const std::string& node,
-                                 const std::string& line) {
-  for (const auto& r : s.reports) {
-    if (r.node != node) continue;
-    for (const auto& l : r.report.lines()) {
-      if (l.name == line) return l.count;
-    }
-  }
-  return -1;
-}
+inline Graph build(const std::string& yaml) { return test_support::build_graph(yaml); }
+using test_support::report_count;
 
 class CsvNodes : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("fusegraph_csv_nodes_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    out_ = (dir_ / "out" / "result.csv").string();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string file(const std::string& name, const std::string& content) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
+    return tmp_.write(name, content);
   }
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string slurp(const std::string& p) { return test_support::read_file(p); }
   /// Header and rows of the output file.
   std::vector<std::vector<double>> output(std::vector<std::string>* header = nullptr) const {
     CsvReadOptions opt;
@@ -80,8 +38,9 @@ class CsvNodes : public ::testing::Test {
     return rows;
   }
 
-  fs::path dir_;
-  std::string out_;
+  test_support::TempDir tmp_{"fusegraph_csv_nodes"};  // a fresh folder per test
+  fs::path dir_ = tmp_.root();
+  std::string out_ = (dir_ / "out" / "result.csv").string();
 };
 
 }  // namespace fusegraph::csv_nodes_test

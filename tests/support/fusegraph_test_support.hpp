@@ -52,6 +52,9 @@ class TempDir {
   std::filesystem::path dir_;
 };
 
+/// The whole content of a file (binary), or "" if it cannot be opened.
+std::string read_file(const std::string& path);
+
 /// The seed's hybrid pipeline as YAML lines: nodes `monitor` (gravity_monitor), `window`
 /// (adaptive_window, unless `with_window` is false) and `hybrid` (hybrid_filter), each with the
 /// given flow-map params text ("N: 100"; empty: defaults), and the connections from `imu`.

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "fusegraph_test_support.hpp"
@@ -30,6 +31,11 @@ std::string TempDir::write(const std::string& name, const std::string& content) 
   out << content;
   if (!out.flush()) throw std::runtime_error("cannot write " + p);
   return p;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace fusegraph::test_support
