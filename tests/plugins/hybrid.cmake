@@ -14,3 +14,6 @@ fusegraph_add_test(hybrid_plugins_test
   LIBRARIES gravity_monitor_objects adaptive_window_objects imu_model_objects
     hybrid_filter_objects csv_source_objects csv_sink_objects plugin_entry
     fusegraph_test_support)
+fusegraph_add_test(hybrid_reference_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_reference_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry)
