@@ -6,9 +6,11 @@
 //            with ω_c = ω − ω_corr the drift-compensated body rate (so E_12·ω_corr = x̂_d, §5.5
 //            u_k = T(E_12 ω − x̂_d)).
 //            P⁻ = P + T²·[(E Σ_ω Eᵀ)_12 + P_d + σ_fl² I]                        (§5.5 Q_θ)
-//   update   (only when γ_θ = 1) y = tilt(a) (§1.3), innovation wrapped to (−π, π],
-//            R_θ = J Σ_a Jᵀ + (σ_qs/g)² I, Joseph form (kalman.hpp). Exact mode rebuilds q from
-//            the corrected roll, pitch and the unchanged yaw.
+//   update   (only when γ_θ = 1) y = tilt(a) (§1.3), innovation e = y − θ⁻ wrapped to (−π, π],
+//            R_θ = J Σ_a Jᵀ + (σ_qs/g)² I, Joseph form (§4.1, written out for H = I and 2×2).
+//            Exact mode takes e from a and q⁻ directly (fast_math::tilt_minus_roll_pitch: one
+//            atan2 per axis, neither angle pair formed) and rotates q by the correction, which
+//            changes roll and pitch by exactly δ = K e and keeps the yaw.
 // Pitch near ±90° (documented behaviour, tested): exact mode propagates the quaternion with no
 // singularity; its Euler output follows rotation::matrix_to_euler (pitch in [−90°, 90°]); E and J
 // use the pitch clamped at 89°, so R_θ's roll variance is large there and roll updates are weak.
@@ -22,6 +24,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "fusegraph/fast_math.hpp"
 #include "fusegraph/kalman.hpp"
 #include "fusegraph/rotation.hpp"
 
@@ -61,8 +64,9 @@ class AngleFilter {
   /// drift covariance (2×2) from F2 (zero when there is no F2).
   void predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,
                const Eigen::Matrix2d& p_d);
-  /// Update with the accelerometer tilt; `j` = J(θ̄). Returns false if refused.
-  bool update(const Eigen::Vector2d& tilt, const Eigen::Matrix<double, 2, 3>& j);
+  /// Update with the accelerometer's specific force f (m/s², finite, non-zero): y = tilt(f);
+  /// `j` = J(θ̄). Returns false if refused.
+  bool update(const Eigen::Vector3d& specific_force, const Eigen::Matrix<double, 2, 3>& j);
   /// γ_θ = 0: no update this step.
   void skip();
 
@@ -88,9 +92,14 @@ class AngleFilter {
  private:
   void sync_quaternion();
   void finish_step();
+  // The Kalman update of §5.5 for H = I: gain, NIS, Joseph-form P; δ = K e. False if refused.
+  bool correct(const Eigen::Vector2d& e, const Eigen::Matrix2d& r, Eigen::Vector2d* delta);
+  bool update_exact(const Eigen::Vector3d& f, const Eigen::Matrix2d& r);
+  bool update_euler(const Eigen::Vector3d& f, const Eigen::Matrix2d& r);
   void resolve_euler() const;  // fills the unknown parts of euler_ from q (exact mode)
   // Exact mode: q ← q ⊗ [qx(−θ1) qy(δ2) qx(θ1)] ⊗ qx(δ1), whose ZYX angles are exactly
-  // (θ1 + δ1, θ2 + δ2, θ3): the F3 roll/pitch correction without rebuilding q from angles.
+  // (θ1 + δ1, θ2 + δ2, θ3): the F3 roll/pitch correction without rebuilding q from angles. Also
+  // sets trig_ from pred_ and δ by the angle-addition formulas (no square root or division).
   void apply_roll_pitch_correction(const Eigen::Vector2d& delta);
   AngleFilterConfig config_;
   // Exact mode: q is the state; euler_ caches its ZYX angles. After a prediction neither part is
@@ -100,6 +109,11 @@ class AngleFilter {
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   rotation::RollPitchTrig<double> trig_{0.0, 1.0, 0.0, 1.0};
   rotation::RollPitchTrig<double> trig_pred_{0.0, 1.0, 0.0, 1.0};  // of θ⁻ (exact mode)
+  // Exact mode, of q⁻: the rotation entries and the unclamped sin/cos of roll and pitch
+  // (pred_ok_ = false at gimbal lock, where the update takes the Euler-angle route).
+  fast_math::ZyxEntries rows_{1.0, 0.0, 0.0, 0.0, 1.0};
+  rotation::RollPitchTrig<double> pred_{0.0, 1.0, 0.0, 1.0};
+  bool pred_ok_ = true;
   Eigen::Matrix2d p_ = Eigen::Matrix2d::Identity();
   Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();

@@ -100,9 +100,9 @@ Eigen::Matrix2d DriftFilter::euler_rate_covariance(const Matrix23& e12) const {
   return e12 * p_ * e12.transpose();
 }
 
-Eigen::Vector3d DriftFilter::body_correction(const Eigen::Matrix3d& e_inverse) const {
+Eigen::Vector3d DriftFilter::body_correction(const rotation::RollPitchTrig<double>& trig) const {
   if (config_.state == DriftState::kBodyBias) return x_;
-  return e_inverse.leftCols<2>() * x_.head<2>();
+  return {x_(0), trig.c1 * x_(1), -trig.s1 * x_(1)};  // left columns of E⁻¹ (§1.2)
 }
 
 }  // namespace fusegraph::hybrid

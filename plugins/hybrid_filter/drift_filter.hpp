@@ -22,6 +22,7 @@
 #include <limits>
 
 #include "fusegraph/kalman.hpp"
+#include "fusegraph/rotation.hpp"
 
 namespace fusegraph::hybrid {
 
@@ -67,8 +68,9 @@ class DriftFilter {
   /// Its covariance P_d (2×2), (rad/s)².
   Eigen::Matrix2d euler_rate_covariance(const Matrix23& e12) const;
   /// The body-frame rate correction ω_corr with E_12·ω_corr = x̂_d and no yaw-rate part:
-  /// kBodyBias: b̂; kEulerRate: E⁻¹·[x̂_d; 0] (E⁻¹ from the caller).
-  Eigen::Vector3d body_correction(const Eigen::Matrix3d& e_inverse) const;
+  /// kBodyBias: b̂; kEulerRate: E⁻¹(θ̄)·[x̂_d; 0] = (x̂_d1, cosθ1·x̂_d2, −sinθ1·x̂_d2) (§1.2; only
+  /// the roll of θ̄ enters).
+  Eigen::Vector3d body_correction(const rotation::RollPitchTrig<double>& trig) const;
 
   const DriftFilterConfig& config() const { return config_; }
   int dimension() const { return config_.state == DriftState::kBodyBias ? 3 : 2; }

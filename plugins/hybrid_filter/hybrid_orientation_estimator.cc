@@ -160,18 +160,17 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
 
   const bool standard = config_.mode == HybridMode::kStandard;
   const bool qri = in.qri && accel_ok;
-  const Eigen::Vector2d tilt = (qri || (standard && accel_ok))
-                                   ? fast_math::tilt_from_specific_force(in.accel)
-                                   : Eigen::Vector2d::Zero();
   bool gamma_aew = false;
   int n = 0;
   if (!standard) {
-    const Eigen::Vector2d r12 = e.topRows<2>() * in.gyro;
-    if (!qri) {  // ALGORITHM §4.2 buffer rule
+    // The window buffers exist for a window (external or internal) to read; without one, skip
+    // the tilt and the φ_g integration they need.
+    const bool windowed = in.window_given || config_.internal_window;
+    if (!qri || !windowed) {  // ALGORITHM §4.2 buffer rule
       e_ring_.clear();
       tilt_ring_.clear();
     } else {
-      push_window_sample(tilt, r12);
+      push_window_sample(fast_math::tilt_from_specific_force(in.accel), e.topRows<2>() * in.gyro);
     }
     Eigen::Vector2d rate = Eigen::Vector2d::Zero();
     if (in.window_given) {
@@ -198,7 +197,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     if (gamma_d) {
       const Eigen::Vector2d y_d = config_.drift_measurement == DriftMeasurement::kWindow
                                       ? window_slope(e_ring_, n, config_.fit, config_.period)
-                                      : Eigen::Vector2d(r12 - rate);
+                                      : Eigen::Vector2d(e.topRows<2>() * in.gyro - rate);
       drift_.update(y_d, drift_measurement_covariance(n, tilt_jacobian(), e), e.topRows<2>());
     } else {
       drift_.skip();
@@ -217,13 +216,13 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   Eigen::Vector3d omega_corr = Eigen::Vector3d::Zero();
   Eigen::Matrix2d p_d = Eigen::Matrix2d::Zero();
   if (!standard) {
-    omega_corr = drift_.body_correction(rot::euler_rate_matrix_inverse<double>(trig));
+    omega_corr = drift_.body_correction(trig);
     p_d = drift_.euler_rate_covariance(e12);
   }
   angle_.predict(in.gyro - omega_corr, e, p_d);
   const bool gamma_theta = standard ? accel_ok : qri;
   if (gamma_theta) {
-    angle_.update(tilt, tilt_jacobian());
+    angle_.update(in.accel, tilt_jacobian());
   } else {
     angle_.skip();
   }

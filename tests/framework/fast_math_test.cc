@@ -1,14 +1,17 @@
 // fusegraph/fast_math.hpp against the library functions it replaces on the hot path: std::atan2,
-// rotation::matrix_to_euler, rotation::tilt_from_specific_force, rotation::propagate_attitude.
+// rotation::matrix_to_euler, rotation::tilt_from_specific_force, rotation::propagate_attitude,
+// rotation::roll_pitch_trig, and the tilt innovation formed from angles.
 #include "fusegraph/fast_math.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <random>
 
 #include "fusegraph/rotation.hpp"
@@ -115,6 +118,47 @@ TEST(FastMath, SmallRotationSeriesIsExactToRounding) {
   for (int i = 0; i < 1000; ++i) q = fast_math::propagate_attitude(q, axis * 0.2, 0.005);
   const Eigen::Quaterniond expected(Eigen::AngleAxisd(1.0, axis));
   EXPECT_LT((q.coeffs() - expected.coeffs()).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(FastMath, RollPitchSinCosAndTiltInnovationMatchTheAngles) {
+  // Random attitudes (pitch up to 89.9°) and accelerometer tilts: roll_pitch_sincos equals the
+  // sin/cos of matrix_to_euler's angles, and tilt_minus_roll_pitch equals tilt(f) − (θ1, θ2)
+  // with the roll difference wrapped, formed the long way with std::atan2.
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-3.14, 3.14), up(-1.569, 1.569), g(2.0, 20.0);
+  std::normal_distribution<double> small(0.0, 0.05);
+  for (int i = 0; i < 100000; ++i) {
+    const Eigen::Vector3d e(u(rng), up(rng), u(rng));
+    const Eigen::Quaterniond q = rotation::euler_to_quaternion<double>(e);
+    const fast_math::ZyxEntries r = fast_math::zyx_entries(q);
+    rotation::RollPitchTrig<double> t;
+    ASSERT_TRUE(fast_math::roll_pitch_sincos(r, &t));
+    const Eigen::Vector3d angles = rotation::quaternion_to_euler<double>(q);
+    ASSERT_NEAR(t.s1, std::sin(angles(0)), 1e-12);
+    ASSERT_NEAR(t.c1, std::cos(angles(0)), 1e-12);
+    ASSERT_NEAR(t.s2, std::sin(angles(1)), 1e-15);
+    ASSERT_NEAR(t.c2, std::cos(angles(1)), 1e-12);
+    // Half the samples near the attitude (the filter's case), half anywhere.
+    const Eigen::Vector3d tilt_angles =
+        i % 2 ? Eigen::Vector3d(e(0) + small(rng), std::clamp(e(1) + small(rng), -1.57, 1.57), 0)
+              : Eigen::Vector3d(u(rng), up(rng), 0.0);
+    const Eigen::Vector3d f = g(rng) * rotation::gravity_direction<double>(tilt_angles);
+    Eigen::Vector2d got;
+    ASSERT_TRUE(fast_math::tilt_minus_roll_pitch(f, r, t, &got));
+    const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(f);
+    EXPECT_NEAR(got(0), rotation::wrap_angle(tilt(0) - angles(0)), 2e-14) << e.transpose();
+    EXPECT_NEAR(got(1), tilt(1) - angles(1), 2e-14) << e.transpose();
+  }
+  // Gimbal lock: no roll from the last row; f along x: no tilt roll.
+  const Eigen::Quaterniond lock =
+      rotation::euler_to_quaternion<double>(Eigen::Vector3d(0.3, std::numbers::pi / 2, 0.0));
+  rotation::RollPitchTrig<double> t;
+  EXPECT_FALSE(fast_math::roll_pitch_sincos(fast_math::zyx_entries(lock), &t));
+  const fast_math::ZyxEntries level = fast_math::zyx_entries(Eigen::Quaterniond::Identity());
+  ASSERT_TRUE(fast_math::roll_pitch_sincos(level, &t));
+  Eigen::Vector2d e(7.0, 7.0);
+  EXPECT_FALSE(fast_math::tilt_minus_roll_pitch(Eigen::Vector3d(9.81, 0, 0), level, t, &e));
+  EXPECT_EQ(e, Eigen::Vector2d(7.0, 7.0));
 }
 
 }  // namespace

@@ -260,8 +260,7 @@ TEST(AngleFilter, PitchThroughNinetyDegrees) {
       f->predict(omega, rotation::euler_rate_matrix<double>(f->euler()), Eigen::Matrix2d::Zero());
       const Eigen::Vector3d f_b =
           9.81 * rotation::gravity_direction<double>(Eigen::Vector3d(0, k * kT, 0));
-      f->update(rotation::tilt_from_specific_force<double>(f_b),
-                rotation::tilt_jacobian<double>(f->euler(), 9.81));
+      f->update(f_b, rotation::tilt_jacobian<double>(f->euler(), 9.81));
       ASSERT_TRUE(f->euler().allFinite());
       ASSERT_TRUE(f->covariance().allFinite());
       ASSERT_LE(std::abs(f->euler()(1)), std::numbers::pi / 2 + 1e-12);
@@ -301,7 +300,13 @@ TEST(AngleFilter, ExactModeUpdateKeepsQuaternionAndEulerConsistent) {
               rotation::euler_rate_matrix<double>(f.trig()), Eigen::Matrix2d::Zero());
     const Eigen::Vector2d before = f.euler().head<2>();
     const Eigen::Vector2d tilt(0.4 + n(rng), -0.3 + n(rng));
-    ASSERT_TRUE(f.update(tilt, rotation::tilt_jacobian<double>(f.trig(), 9.81)));
+    const Eigen::Vector3d f_b =
+        9.81 * rotation::gravity_direction<double>(Eigen::Vector3d(tilt(0), tilt(1), 0.0));
+    ASSERT_TRUE(f.update(f_b, rotation::tilt_jacobian<double>(f.trig(), 9.81)));
+    // The innovation is taken from f and q⁻ without forming the angles: it must still be
+    // tilt(f) − θ⁻.
+    ASSERT_NEAR(f.innovation()(0), rotation::wrap_angle(tilt(0) - before(0)), 1e-12);
+    ASSERT_NEAR(f.innovation()(1), tilt(1) - before(1), 1e-12);
     const Eigen::Vector2d expected = before + f.gain() * f.innovation();
     ASSERT_NEAR(f.euler()(0), expected(0), 1e-12);
     ASSERT_NEAR(f.euler()(1), expected(1), 1e-12);

@@ -95,22 +95,51 @@ inline Eigen::Vector3d euler_from_entries(const ZyxEntries& r, const Eigen::Quat
           fast_math::atan2(r.r10, r.r00)};
 }
 
-/// rotation::roll_pitch_trig(R) from the last row of a rotation matrix (|row| = 1 to rounding):
-/// one division instead of four; the gimbal-lock case (cos θ2 ≈ 0) defers to rotation::.
-inline rotation::RollPitchTrig<double> roll_pitch_trig(const ZyxEntries& r,
-                                                       const Eigen::Quaterniond& q) {
-  const double c2_sq = r.r21 * r.r21 + r.r22 * r.r22;
-  if (!(c2_sq >= 1e-24)) return rotation::roll_pitch_trig(q.toRotationMatrix());
-  const double c2 = std::sqrt(c2_sq);
+/// sin and cos of the ZYX roll and (unclamped) pitch from the last row of R, which is unit to
+/// rounding when R comes from a unit quaternion: s2 = −r20 and c2 = √(r21² + r22²) with no
+/// renormalisation, s1, c1 = (r21, r22)/c2 (one division). False at gimbal lock (c2 < 1e-12),
+/// where roll is not defined by the row.
+inline bool roll_pitch_sincos(const ZyxEntries& r, rotation::RollPitchTrig<double>* t) {
+  const double c2 = std::sqrt(r.r21 * r.r21 + r.r22 * r.r22);
+  if (!(c2 >= 1e-12)) return false;
   const double inv_c2 = 1.0 / c2;
-  const double inv_n = 1.0 / std::sqrt(r.r20 * r.r20 + c2_sq);  // 1 for an exact rotation
-  rotation::RollPitchTrig<double> t{r.r21 * inv_c2, r.r22 * inv_c2, -r.r20 * inv_n, c2 * inv_n};
+  *t = {r.r21 * inv_c2, r.r22 * inv_c2, -r.r20, c2};
+  return true;
+}
+
+/// The pitch of t clamped to ±kMaxPitch, like rotation::clamp_pitch (E, E⁻¹ and J use it).
+inline rotation::RollPitchTrig<double> clamp_pitch(rotation::RollPitchTrig<double> t) {
   static const double s_max = std::sin(rotation::kMaxPitch), c_max = std::cos(rotation::kMaxPitch);
-  if (t.c2 < c_max) {  // |θ2| > kMaxPitch: clamp like rotation::clamp_pitch
+  if (t.c2 < c_max) {
     t.s2 = t.s2 < 0.0 ? -s_max : s_max;
     t.c2 = c_max;
   }
   return t;
+}
+
+/// rotation::roll_pitch_trig(R) from the last row of R(q) (|q| = 1 to rounding): one square root
+/// and one division; the gimbal-lock case (cos θ2 ≈ 0) defers to rotation::.
+inline rotation::RollPitchTrig<double> roll_pitch_trig(const ZyxEntries& r,
+                                                       const Eigen::Quaterniond& q) {
+  rotation::RollPitchTrig<double> t;
+  if (!roll_pitch_sincos(r, &t)) return rotation::roll_pitch_trig(q.toRotationMatrix());
+  return clamp_pitch(t);
+}
+
+/// The accelerometer tilt of f (ALGORITHM §1.3) minus the ZYX roll and pitch of R, wrapped to
+/// [−π, π], without forming either pair of angles: for angles a = atan2(y_a, x_a) and
+/// b = atan2(y_b, x_b), a − b = atan2(y_a x_b − x_a y_b, x_a x_b + y_a y_b). Roll: (f_y, f_z)
+/// against (r21, r22); pitch: (−f_x, √(f_y² + f_z²)) against (sin θ2, cos θ2) = (t.s2, t.c2), the
+/// unclamped pitch of R from roll_pitch_sincos. One atan2 per axis instead of two, and for a small
+/// difference the most accurate form. False (nothing written) when the tilt's roll is undefined
+/// (f_y = f_z = 0); R must not be at gimbal lock (roll_pitch_sincos returned true).
+inline bool tilt_minus_roll_pitch(const Eigen::Vector3d& f, const ZyxEntries& r,
+                                  const rotation::RollPitchTrig<double>& t, Eigen::Vector2d* e) {
+  const double rho = std::sqrt(f[1] * f[1] + f[2] * f[2]);
+  if (!(rho > 0.0)) return false;
+  (*e)[0] = fast_math::atan2(f[1] * r.r22 - f[2] * r.r21, f[2] * r.r22 + f[1] * r.r21);
+  (*e)[1] = fast_math::atan2(-f[0] * t.c2 - rho * t.s2, rho * t.c2 - f[0] * t.s2);
+  return true;
 }
 
 /// rotation::tilt_from_specific_force with fast_math::atan2 (ALGORITHM §1.3).
@@ -135,8 +164,8 @@ inline Eigen::Vector4d renormalized(const Eigen::Vector4d& v) {
 /// rotation::.
 inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
                                              const Eigen::Vector3d& omega, double dt) {
-  const Eigen::Vector3d phi = omega * dt;
-  const double angle2 = phi.squaredNorm();
+  const double px = omega[0] * dt, py = omega[1] * dt, pz = omega[2] * dt;
+  const double angle2 = px * px + py * py + pz * pz;
   if (!(angle2 < 0.01)) return rotation::propagate_attitude<double>(q, omega, dt);
   const double h2 = 0.25 * angle2;  // (φ/2)²; constants as reciprocals (no division)
   const double w =
@@ -150,9 +179,16 @@ inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
                  (1.0 - h2 * (1.0 / 20.0) *
                             (1.0 - h2 * (1.0 / 42.0) *
                                        (1.0 - h2 * (1.0 / 72.0) * (1.0 - h2 * (1.0 / 110.0))))));
-  Eigen::Quaterniond out = q * Eigen::Quaterniond(w, k * phi[0], k * phi[1], k * phi[2]);
-  out.coeffs() = renormalized(out.coeffs());
-  return out;
+  const double x = k * px, y = k * py, z = k * pz;
+  // q ⊗ (w, x, y, z), the Hamilton product written out (scalar code: no shuffles).
+  const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
+  const Eigen::Vector4d out(qw * x + qx * w + qy * z - qz * y,   // x
+                            qw * y - qx * z + qy * w + qz * x,   // y
+                            qw * z + qx * y - qy * x + qz * w,   // z
+                            qw * w - qx * x - qy * y - qz * z);  // w (Eigen's x, y, z, w order)
+  Eigen::Quaterniond result;
+  result.coeffs() = renormalized(out);
+  return result;
 }
 
 }  // namespace fusegraph::fast_math
