@@ -134,6 +134,28 @@ void BM_HybridEstimator(benchmark::State& state) {
 }
 BENCHMARK(BM_HybridEstimator)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"variant", "euler"});
 
+// F3 alone (exact propagation): predict every sample, update on none / the quasi-static ones /
+// all of them (the cost split between the two halves of a step).
+void BM_AngleFilter(benchmark::State& state) {
+  hybrid::AngleFilter f3;
+  const int mode = static_cast<int>(state.range(0));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& d = gait()[k++ % gait().size()];
+    const rotation::RollPitchTrig<double>& trig = f3.trig();
+    f3.predict(d.gyro, rotation::euler_rate_matrix<double>(trig, f3.inv_cos_pitch()),
+               Eigen::Matrix2d::Zero());
+    if (mode == 2 || (mode == 1 && d.quasi_static)) {
+      f3.update(d.accel, rotation::tilt_jacobian<double>(trig, f3.inv_cos_pitch(), 9.81));
+    } else {
+      f3.skip();
+    }
+    benchmark::DoNotOptimize(f3.quaternion());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AngleFilter)->Arg(0)->Arg(1)->Arg(2)->ArgName("update");
+
 // The consumer of the estimate: reads one input (any type) and keeps a checksum, so that a
 // pipeline pays for the outputs a real one reads (nodes skip computing outputs nobody reads).
 class ConsumeNode final : public Node {

@@ -28,9 +28,12 @@ void AngleFilter::initialize(const Eigen::Vector3d& euler) {
   }
   sync_quaternion();
   trig_ = rotation::roll_pitch_trig<double>(euler_);
+  inv_c2_ = 1.0 / trig_.c2;
   trig_pred_ = trig_;
+  inv_c2_pred_ = inv_c2_;
   rows_ = fast_math::zyx_entries(q_);
-  pred_ok_ = fast_math::roll_pitch_sincos(rows_, &pred_);
+  double unused;
+  pred_ok_ = fast_math::roll_pitch_sincos(rows_, &pred_, &unused);
   p_ = config_.p0 * Eigen::Matrix2d::Identity();
   innovation_.setZero();
   s_.setZero();
@@ -56,6 +59,7 @@ void AngleFilter::finish_step() {
   } else {
     trig_ = rotation::roll_pitch_trig<double>(euler_);
   }
+  inv_c2_ = 1.0 / trig_.c2;
 }
 
 namespace {
@@ -94,9 +98,8 @@ void AngleFilter::apply_roll_pitch_correction(const Eigen::Vector2d& delta) {
   const double w = q_.w(), x = q_.x(), y = q_.y(), z = q_.z();
   const double w1 = w * ca - y * a2 - z * a3, x1 = x * ca + y * a3 - z * a2;
   const double y1 = w * a2 - x * a3 + y * ca, z1 = w * a3 + x * a2 + z * ca;
-  const Eigen::Vector4d c(x1 * cb + w1 * sb, y1 * cb + z1 * sb, z1 * cb - y1 * sb,
-                          w1 * cb - x1 * sb);  // Eigen's (x, y, z, w) order
-  q_.coeffs() = fast_math::renormalized(c);
+  fast_math::store_renormalized(w1 * cb - x1 * sb, x1 * cb + w1 * sb, y1 * cb + z1 * sb,
+                                z1 * cb - y1 * sb, &q_);
   // sin/cos of θ⁻ + δ: sin δ = 2 sin(δ/2) cos(δ/2), cos δ = 1 − 2 sin²(δ/2).
   const double s_d1 = 2.0 * sb * cb, c_d1 = 1.0 - 2.0 * sb * sb;
   const double s_d2 = 2.0 * sa * ca, c_d2 = 1.0 - 2.0 * sa * sa;
@@ -104,7 +107,8 @@ void AngleFilter::apply_roll_pitch_correction(const Eigen::Vector2d& delta) {
       pred_.s1 * c_d1 + pred_.c1 * s_d1, pred_.c1 * c_d1 - pred_.s1 * s_d1,
       pred_.s2 * c_d2 + pred_.c2 * s_d2, pred_.c2 * c_d2 - pred_.s2 * s_d2};
   if (t.c2 >= 1e-6) {
-    trig_ = fast_math::clamp_pitch(t);
+    inv_c2_ = 1.0 / t.c2;
+    trig_ = fast_math::clamp_pitch(t, &inv_c2_);
   } else {
     finish_step();  // at (or next to) gimbal lock: matrix_to_euler's rule, from q
   }
@@ -116,10 +120,15 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
   if (config_.propagation == Propagation::kExact) {
     // Exact attitude propagation (ALGORITHM §13.2): quaternion exponential of ω_c·T.
     // fast_math: the same functions without libm trigonometry (results equal to rounding).
-    q_ = fast_math::propagate_attitude(q_, omega_c, t);
+    fast_math::propagate_attitude_in_place(&q_, omega_c, t);
     rows_ = fast_math::zyx_entries(q_);
-    pred_ok_ = fast_math::roll_pitch_sincos(rows_, &pred_);
-    trig_pred_ = pred_ok_ ? fast_math::clamp_pitch(pred_) : fast_math::roll_pitch_trig(rows_, q_);
+    pred_ok_ = fast_math::roll_pitch_sincos(rows_, &pred_, &inv_c2_pred_);
+    if (pred_ok_) {
+      trig_pred_ = fast_math::clamp_pitch(pred_, &inv_c2_pred_);
+    } else {
+      trig_pred_ = fast_math::roll_pitch_trig(rows_, q_);
+      inv_c2_pred_ = 1.0 / trig_pred_.c2;
+    }
     roll_pitch_known_ = yaw_known_ = false;  // computed from q when needed
   } else {
     // The seed's forward-Euler Euler-angle update (§1.2, §5.5): θ⁺ = θ + T·E(θ̄)·ω_c.
@@ -231,6 +240,7 @@ void AngleFilter::skip() {
   nis_ = 0.0;
   if (config_.propagation == Propagation::kExact) {
     trig_ = trig_pred_;  // q is the prediction, whose sin/cos predict() already has
+    inv_c2_ = inv_c2_pred_;
   } else {
     finish_step();
   }

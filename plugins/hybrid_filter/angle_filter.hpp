@@ -79,6 +79,8 @@ class AngleFilter {
   /// sin/cos of roll and (clamped) pitch of the a-posteriori attitude: the linearisation point
   /// θ̄ of the next step (E, E⁻¹, J are built from it without further trigonometry).
   const rotation::RollPitchTrig<double>& trig() const { return trig_; }
+  /// 1/trig().c2 (E and J need it; computed with trig() so that they need no division).
+  double inv_cos_pitch() const { return inv_c2_; }
   const Eigen::Quaterniond& quaternion() const { return q_; }
   const Eigen::Matrix2d& covariance() const { return p_; }
   const Eigen::Vector2d& innovation() const { return innovation_; }
@@ -109,6 +111,7 @@ class AngleFilter {
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   rotation::RollPitchTrig<double> trig_{0.0, 1.0, 0.0, 1.0};
   rotation::RollPitchTrig<double> trig_pred_{0.0, 1.0, 0.0, 1.0};  // of θ⁻ (exact mode)
+  double inv_c2_ = 1.0, inv_c2_pred_ = 1.0;                        // 1/c2 of trig_, trig_pred_
   // Exact mode, of q⁻: the rotation entries and the unclamped sin/cos of roll and pitch
   // (pred_ok_ = false at gimbal lock, where the update takes the Euler-angle route).
   fast_math::ZyxEntries rows_{1.0, 0.0, 0.0, 0.0, 1.0};

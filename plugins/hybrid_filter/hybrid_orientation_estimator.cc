@@ -152,10 +152,11 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   // Linearisation point θ̄ = the last a-posteriori estimate (ALGORITHM §1.1); E, J from its
   // sin/cos (computed once by F3 at the end of the previous step).
   const rot::RollPitchTrig<double>& trig = angle_.trig();
-  const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(trig);
+  const double inv_c2 = angle_.inv_cos_pitch();
+  const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(trig, inv_c2);
   // J(θ̄) only for a step that updates F2 or F3.
   const auto tilt_jacobian = [&] {
-    return rot::tilt_jacobian<double>(trig, config_.angle.gravity);
+    return rot::tilt_jacobian<double>(trig, inv_c2, config_.angle.gravity);
   };
 
   const bool standard = config_.mode == HybridMode::kStandard;

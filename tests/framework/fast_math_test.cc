@@ -131,9 +131,11 @@ TEST(FastMath, RollPitchSinCosAndTiltInnovationMatchTheAngles) {
     const Eigen::Vector3d e(u(rng), up(rng), u(rng));
     const Eigen::Quaterniond q = rotation::euler_to_quaternion<double>(e);
     const fast_math::ZyxEntries r = fast_math::zyx_entries(q);
-    rotation::RollPitchTrig<double> t;
-    ASSERT_TRUE(fast_math::roll_pitch_sincos(r, &t));
     const Eigen::Vector3d angles = rotation::quaternion_to_euler<double>(q);
+    rotation::RollPitchTrig<double> t;
+    double inv_c2 = 0.0;
+    ASSERT_TRUE(fast_math::roll_pitch_sincos(r, &t, &inv_c2));
+    ASSERT_NEAR(inv_c2 * std::cos(angles(1)), 1.0, 1e-12);
     ASSERT_NEAR(t.s1, std::sin(angles(0)), 1e-12);
     ASSERT_NEAR(t.c1, std::cos(angles(0)), 1e-12);
     ASSERT_NEAR(t.s2, std::sin(angles(1)), 1e-15);
@@ -149,13 +151,20 @@ TEST(FastMath, RollPitchSinCosAndTiltInnovationMatchTheAngles) {
     EXPECT_NEAR(got(0), rotation::wrap_angle(tilt(0) - angles(0)), 2e-14) << e.transpose();
     EXPECT_NEAR(got(1), tilt(1) - angles(1), 2e-14) << e.transpose();
   }
+  // The clamp at ±89° uses libm's sin and cos of kMaxPitch.
+  double steep_inv = 0.0;
+  const auto steep = fast_math::clamp_pitch({0.0, 1.0, 1.0, 0.0}, &steep_inv);
+  EXPECT_EQ(steep.s2, std::sin(rotation::kMaxPitch));
+  EXPECT_EQ(steep.c2, std::cos(rotation::kMaxPitch));
+  EXPECT_EQ(steep_inv, 1.0 / std::cos(rotation::kMaxPitch));
   // Gimbal lock: no roll from the last row; f along x: no tilt roll.
   const Eigen::Quaterniond lock =
       rotation::euler_to_quaternion<double>(Eigen::Vector3d(0.3, std::numbers::pi / 2, 0.0));
   rotation::RollPitchTrig<double> t;
-  EXPECT_FALSE(fast_math::roll_pitch_sincos(fast_math::zyx_entries(lock), &t));
+  double inv_c2;
+  EXPECT_FALSE(fast_math::roll_pitch_sincos(fast_math::zyx_entries(lock), &t, &inv_c2));
   const fast_math::ZyxEntries level = fast_math::zyx_entries(Eigen::Quaterniond::Identity());
-  ASSERT_TRUE(fast_math::roll_pitch_sincos(level, &t));
+  ASSERT_TRUE(fast_math::roll_pitch_sincos(level, &t, &inv_c2));
   Eigen::Vector2d e(7.0, 7.0);
   EXPECT_FALSE(fast_math::tilt_minus_roll_pitch(Eigen::Vector3d(9.81, 0, 0), level, t, &e));
   EXPECT_EQ(e, Eigen::Vector2d(7.0, 7.0));

@@ -97,22 +97,31 @@ inline Eigen::Vector3d euler_from_entries(const ZyxEntries& r, const Eigen::Quat
 
 /// sin and cos of the ZYX roll and (unclamped) pitch from the last row of R, which is unit to
 /// rounding when R comes from a unit quaternion: s2 = −r20 and c2 = √(r21² + r22²) with no
-/// renormalisation, s1, c1 = (r21, r22)/c2 (one division). False at gimbal lock (c2 < 1e-12),
-/// where roll is not defined by the row.
-inline bool roll_pitch_sincos(const ZyxEntries& r, rotation::RollPitchTrig<double>* t) {
-  const double c2 = std::sqrt(r.r21 * r.r21 + r.r22 * r.r22);
-  if (!(c2 >= 1e-12)) return false;
-  const double inv_c2 = 1.0 / c2;
-  *t = {r.r21 * inv_c2, r.r22 * inv_c2, -r.r20, c2};
+/// renormalisation, s1, c1 = (r21, r22)/c2, and 1/c2 (for E and J). The square root and the one
+/// division, of c2², run side by side (1/c2 = c2·(1/c2²)) rather than one after the other: this
+/// is on the filter's latency chain. False at gimbal lock (c2 < 1e-12), where roll is not defined
+/// by the row.
+inline bool roll_pitch_sincos(const ZyxEntries& r, rotation::RollPitchTrig<double>* t,
+                              double* inv_c2) {
+  const double c2_sq = r.r21 * r.r21 + r.r22 * r.r22;
+  if (!(c2_sq >= 1e-24)) return false;
+  const double c2 = std::sqrt(c2_sq), inv_c2_sq = 1.0 / c2_sq;
+  const double inv = c2 * inv_c2_sq;
+  *t = {r.r21 * inv, r.r22 * inv, -r.r20, c2};
+  *inv_c2 = inv;
   return true;
 }
 
-/// The pitch of t clamped to ±kMaxPitch, like rotation::clamp_pitch (E, E⁻¹ and J use it).
-inline rotation::RollPitchTrig<double> clamp_pitch(rotation::RollPitchTrig<double> t) {
-  static const double s_max = std::sin(rotation::kMaxPitch), c_max = std::cos(rotation::kMaxPitch);
+/// The pitch of t clamped to ±kMaxPitch, like rotation::clamp_pitch (E, E⁻¹ and J use it);
+/// `inv_c2` (1/cos θ2) follows.
+inline rotation::RollPitchTrig<double> clamp_pitch(rotation::RollPitchTrig<double> t,
+                                                   double* inv_c2 = nullptr) {
+  // sin and cos of kMaxPitch (89°) as libm rounds them (fast_math_test checks the values).
+  constexpr double s_max = 0x1.ffec097f5af8ap-1, c_max = 0x1.1df0b2b89dcf7p-6;
   if (t.c2 < c_max) {
     t.s2 = t.s2 < 0.0 ? -s_max : s_max;
     t.c2 = c_max;
+    if (inv_c2) *inv_c2 = 1.0 / c_max;
   }
   return t;
 }
@@ -122,7 +131,8 @@ inline rotation::RollPitchTrig<double> clamp_pitch(rotation::RollPitchTrig<doubl
 inline rotation::RollPitchTrig<double> roll_pitch_trig(const ZyxEntries& r,
                                                        const Eigen::Quaterniond& q) {
   rotation::RollPitchTrig<double> t;
-  if (!roll_pitch_sincos(r, &t)) return rotation::roll_pitch_trig(q.toRotationMatrix());
+  double inv_c2;
+  if (!roll_pitch_sincos(r, &t, &inv_c2)) return rotation::roll_pitch_trig(q.toRotationMatrix());
   return clamp_pitch(t);
 }
 
@@ -148,25 +158,33 @@ inline Eigen::Vector2d tilt_from_specific_force(const Eigen::Vector3d& f) {
           fast_math::atan2(-f[0], std::sqrt(f[1] * f[1] + f[2] * f[2]))};
 }
 
-/// v/|v| for a 4-vector already unit to rounding (a product of unit quaternions): one Newton step
-/// of 1/√x at x = |v|² ≈ 1, v·(3 − |v|²)/2, leaves |v|² − 1 = O(ε²) — three dependent multiplies
-/// on the filter's latency chain instead of a square root and a division. Further from 1 (not
-/// seen from the callers, checked anyway) it divides.
-inline Eigen::Vector4d renormalized(const Eigen::Vector4d& v) {
-  const double n2 = v.squaredNorm();
-  if (std::abs(n2 - 1.0) > 1e-8) return v / std::sqrt(n2);
-  return v * (0.5 * (3.0 - n2));
+/// (w, x, y, z)/|(w, x, y, z)| stored into q, for a product of unit quaternions (unit to
+/// rounding): one Newton step of 1/√n at n = |v|² ≈ 1, v·(3 − n)/2, leaves |v|² − 1 = O(ε²) —
+/// three dependent multiplies on the filter's latency chain instead of a square root and a
+/// division. Further from 1 (not seen from the callers, checked anyway) it divides. Scalar
+/// stores only: the filters read q back component by component, and a vector load of
+/// separately stored scalars would stall on store forwarding.
+inline void store_renormalized(double w, double x, double y, double z, Eigen::Quaterniond* q) {
+  const double n2 = (w * w + x * x) + (y * y + z * z);
+  const double s = std::abs(n2 - 1.0) > 1e-8 ? 1.0 / std::sqrt(n2) : 0.5 * (3.0 - n2);
+  q->w() = w * s;
+  q->x() = x * s;
+  q->y() = y * s;
+  q->z() = z * s;
 }
 
 /// rotation::propagate_attitude (q ⊗ exp(ω·dt), renormalised) without libm for the rotation
 /// angles of one sample: for |ω·dt| < 0.1 rad (20 rad/s at 200 Hz) cos(φ/2) and sin(φ/2)/φ come
 /// from their Taylor series to φ¹⁰ (truncation < (φ/2)¹²/12! < 5e-25); larger angles use
 /// rotation::.
-inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
-                                             const Eigen::Vector3d& omega, double dt) {
+inline void propagate_attitude_in_place(Eigen::Quaterniond* q, const Eigen::Vector3d& omega,
+                                        double dt) {
   const double px = omega[0] * dt, py = omega[1] * dt, pz = omega[2] * dt;
   const double angle2 = px * px + py * py + pz * pz;
-  if (!(angle2 < 0.01)) return rotation::propagate_attitude<double>(q, omega, dt);
+  if (!(angle2 < 0.01)) {
+    *q = rotation::propagate_attitude<double>(*q, omega, dt);
+    return;
+  }
   const double h2 = 0.25 * angle2;  // (φ/2)²; constants as reciprocals (no division)
   const double w =
       1.0 - h2 * 0.5 *
@@ -181,14 +199,17 @@ inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
                                        (1.0 - h2 * (1.0 / 72.0) * (1.0 - h2 * (1.0 / 110.0))))));
   const double x = k * px, y = k * py, z = k * pz;
   // q ⊗ (w, x, y, z), the Hamilton product written out (scalar code: no shuffles).
-  const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
-  const Eigen::Vector4d out(qw * x + qx * w + qy * z - qz * y,   // x
-                            qw * y - qx * z + qy * w + qz * x,   // y
-                            qw * z + qx * y - qy * x + qz * w,   // z
-                            qw * w - qx * x - qy * y - qz * z);  // w (Eigen's x, y, z, w order)
-  Eigen::Quaterniond result;
-  result.coeffs() = renormalized(out);
-  return result;
+  const double qw = q->w(), qx = q->x(), qy = q->y(), qz = q->z();
+  store_renormalized(qw * w - qx * x - qy * y - qz * z, qw * x + qx * w + qy * z - qz * y,
+                     qw * y - qx * z + qy * w + qz * x, qw * z + qx * y - qy * x + qz * w, q);
+}
+
+/// The same, returning the propagated attitude.
+inline Eigen::Quaterniond propagate_attitude(const Eigen::Quaterniond& q,
+                                             const Eigen::Vector3d& omega, double dt) {
+  Eigen::Quaterniond out = q;
+  propagate_attitude_in_place(&out, omega, dt);
+  return out;
 }
 
 }  // namespace fusegraph::fast_math

@@ -64,14 +64,18 @@ void symmetrize(Eigen::MatrixBase<Derived>& p) {
 /// A Σ Aᵀ for a 2×3 A and a symmetric 3×3 Σ (a noise covariance mapped to two outputs, e.g.
 /// J Σ_a Jᵀ or E_12 Σ_ω E_12ᵀ; ALGORITHM §5.4, §5.5). Symmetric by construction. `diagonal`
 /// (Σ known to be diagonal, the usual case) skips the off-diagonal terms: 18 flops instead of 45.
-inline Eigen::Matrix2d project_covariance(const Eigen::Matrix<double, 2, 3>& a,
+template <typename Derived>
+inline Eigen::Matrix2d project_covariance(const Eigen::MatrixBase<Derived>& a,
                                           const Eigen::Matrix3d& sigma, bool diagonal) {
+  static_assert(Derived::RowsAtCompileTime == 2 && Derived::ColsAtCompileTime == 3, "A is 2×3");
   Eigen::Matrix2d r;
   if (diagonal) {
-    const Eigen::Vector3d d = sigma.diagonal();
-    r(0, 0) = a(0, 0) * a(0, 0) * d(0) + a(0, 1) * a(0, 1) * d(1) + a(0, 2) * a(0, 2) * d(2);
-    r(0, 1) = a(0, 0) * a(1, 0) * d(0) + a(0, 1) * a(1, 1) * d(1) + a(0, 2) * a(1, 2) * d(2);
-    r(1, 1) = a(1, 0) * a(1, 0) * d(0) + a(1, 1) * a(1, 1) * d(1) + a(1, 2) * a(1, 2) * d(2);
+    const double d0 = sigma(0, 0), d1 = sigma(1, 1), d2 = sigma(2, 2);
+    const double a00 = a(0, 0), a01 = a(0, 1), a02 = a(0, 2);
+    const double a10 = a(1, 0), a11 = a(1, 1), a12 = a(1, 2);
+    r(0, 0) = a00 * a00 * d0 + a01 * a01 * d1 + a02 * a02 * d2;
+    r(0, 1) = a00 * a10 * d0 + a01 * a11 * d1 + a02 * a12 * d2;
+    r(1, 1) = a10 * a10 * d0 + a11 * a11 * d1 + a12 * a12 * d2;
   } else {
     const Eigen::Vector3d u = sigma * a.row(0).transpose();
     const Eigen::Vector3d w = sigma * a.row(1).transpose();

@@ -210,16 +210,21 @@ inline RollPitchTrig<double> roll_pitch_trig(const Mat3<double>& r) {
   return {s1, c1, s2, c2};
 }
 
-/// E(θ) from RollPitchTrig (ALGORITHM §1.2).
+/// E(θ) from RollPitchTrig and 1/cos θ2 (a filter that already has it needs no division).
 template <typename T>
-Mat3<T> euler_rate_matrix(const RollPitchTrig<T>& t) {
-  const T inv_c2 = T(1) / t.c2;  // one division (this runs every sample)
+Mat3<T> euler_rate_matrix(const RollPitchTrig<T>& t, const T& inv_c2) {
   const T t2 = t.s2 * inv_c2;
   Mat3<T> m;
   m << T(1), t.s1 * t2, t.c1 * t2,  //
       T(0), t.c1, -t.s1,            //
       T(0), t.s1 * inv_c2, t.c1 * inv_c2;
   return m;
+}
+
+/// E(θ) from RollPitchTrig (ALGORITHM §1.2): one division.
+template <typename T>
+Mat3<T> euler_rate_matrix(const RollPitchTrig<T>& t) {
+  return euler_rate_matrix<T>(t, T(1) / t.c2);
 }
 
 /// E(θ)⁻¹ from RollPitchTrig (ALGORITHM §1.2).
@@ -280,14 +285,20 @@ Vec2<T> tilt_from_specific_force(const Vec3<T>& f) {
 ///   [ 0          cosθ1/(g cosθ2)    −sinθ1/(g cosθ2) ]
 ///   [ −cosθ2/g   −sinθ2 sinθ1/g     −sinθ2 cosθ1/g   ]
 /// Used for the tilt covariance R_tilt = J Σ_a Jᵀ.
+/// With 1/cos θ2 given (no division but 1/g).
 template <typename T>
-Eigen::Matrix<T, 2, 3> tilt_jacobian(const RollPitchTrig<T>& t, double gravity) {
+Eigen::Matrix<T, 2, 3> tilt_jacobian(const RollPitchTrig<T>& t, const T& inv_c2, double gravity) {
   const double inv_g = 1.0 / gravity;
-  const T inv_gc2 = T(inv_g) / t.c2;  // one division (this runs every sample)
+  const T inv_gc2 = T(inv_g) * inv_c2;
   Eigen::Matrix<T, 2, 3> j;
   j << T(0), t.c1 * inv_gc2, -t.s1 * inv_gc2,  //
       -t.c2 * inv_g, -t.s2 * t.s1 * inv_g, -t.s2 * t.c1 * inv_g;
   return j;
+}
+
+template <typename T>
+Eigen::Matrix<T, 2, 3> tilt_jacobian(const RollPitchTrig<T>& t, double gravity) {
+  return tilt_jacobian<T>(t, T(1) / t.c2, gravity);
 }
 
 /// J(θ̄) from Euler angles (see above).
