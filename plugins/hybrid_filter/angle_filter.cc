@@ -148,23 +148,24 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
   p_(0, 1) = p_(1, 0) = p01;  // symmetric by construction
 }
 
-bool AngleFilter::correct(const Eigen::Vector2d& e, const Eigen::Matrix2d& r,
-                          Eigen::Vector2d* delta) {
+bool AngleFilter::correct(double e0, double e1, const Eigen::Matrix2d& r, Eigen::Vector2d* delta) {
   // The kalman.hpp update (ALGORITHM §4.1, Joseph form, same refusal rule) written out for H = I
   // and symmetric 2×2 matrices: S = P⁻ + R, K = P⁻ S⁻¹ with the closed-form inverse of S.
   const double p00 = p_(0, 0), p01 = p_(0, 1), p11 = p_(1, 1);
   const double s00 = p00 + r(0, 0), s01 = p01 + r(0, 1), s11 = p11 + r(1, 1);
   s_ << s00, s01, s01, s11;
   const double det = s00 * s11 - s01 * s01;
-  innovation_ = e;
-  if (!(e.allFinite() && std::isfinite(s00 + s01 + s11) && s00 > 0.0 && s11 > 0.0 && det > 0.0))
+  innovation_(0) = e0;
+  innovation_(1) = e1;
+  if (!(std::isfinite(e0 + e1) && std::isfinite(s00 + s01 + s11) && s00 > 0.0 && s11 > 0.0 &&
+        det > 0.0))
     return false;
   const double inv_det = 1.0 / det;
   const double i00 = s11 * inv_det, i01 = -s01 * inv_det, i11 = s00 * inv_det;  // S⁻¹
   const double k00 = p00 * i00 + p01 * i01, k01 = p00 * i01 + p01 * i11;
   const double k10 = p01 * i00 + p11 * i01, k11 = p01 * i01 + p11 * i11;
-  const double d0 = k00 * e(0) + k01 * e(1), d1 = k10 * e(0) + k11 * e(1);
-  const double nis = e(0) * (i00 * e(0) + i01 * e(1)) + e(1) * (i01 * e(0) + i11 * e(1));
+  const double d0 = k00 * e0 + k01 * e1, d1 = k10 * e0 + k11 * e1;
+  const double nis = e0 * (i00 * e0 + i01 * e1) + e1 * (i01 * e0 + i11 * e1);
   if (!std::isfinite(d0 + d1 + nis)) return false;
   // P = A P⁻ Aᵀ + K R Kᵀ with A = I − K.
   const double a00 = 1.0 - k00, a01 = -k01, a10 = -k10, a11 = 1.0 - k11;
@@ -179,7 +180,8 @@ bool AngleFilter::correct(const Eigen::Vector2d& e, const Eigen::Matrix2d& r,
   p_ << q00, q01, q01, q11;
   gain_ << k00, k01, k10, k11;
   nis_ = nis;
-  *delta = Eigen::Vector2d(d0, d1);
+  (*delta)(0) = d0;
+  (*delta)(1) = d1;
   return true;
 }
 
@@ -200,9 +202,10 @@ bool AngleFilter::update(const Eigen::Vector3d& specific_force,
 }
 
 bool AngleFilter::update_exact(const Eigen::Vector3d& f, const Eigen::Matrix2d& r) {
-  Eigen::Vector2d e, delta;
-  if (pred_ok_ && fast_math::tilt_minus_roll_pitch(f, rows_, pred_, &e)) {
-    if (!correct(e, r, &delta)) return false;
+  Eigen::Vector2d delta;
+  double e0, e1;
+  if (pred_ok_ && fast_math::tilt_minus_roll_pitch(f, rows_, pred_, &e0, &e1)) {
+    if (!correct(e0, e1, r, &delta)) return false;
     // Keep the pitch within [−π/2, π/2] (the ZYX range). |δ2| ≤ cos θ⁻2 ≤ π/2 − |θ⁻2| cannot
     // leave it; otherwise compare with the angle.
     if (std::abs(delta(1)) > pred_.c2) {
@@ -212,8 +215,7 @@ bool AngleFilter::update_exact(const Eigen::Vector3d& f, const Eigen::Matrix2d& 
   } else {  // gimbal lock of q⁻ or f along x: through the Euler angles
     resolve_euler();
     const Eigen::Vector2d tilt = fast_math::tilt_from_specific_force(f);
-    e = Eigen::Vector2d(wrap_small(tilt(0) - euler_(0)), tilt(1) - euler_(1));
-    if (!correct(e, r, &delta)) return false;
+    if (!correct(wrap_small(tilt(0) - euler_(0)), tilt(1) - euler_(1), r, &delta)) return false;
     delta(1) = std::clamp(euler_(1) + delta(1), -kHalfPi, kHalfPi) - euler_(1);
     pred_ = rotation::RollPitchTrig<double>{std::sin(euler_(0)), std::cos(euler_(0)),
                                             std::sin(euler_(1)), std::cos(euler_(1))};
@@ -225,9 +227,8 @@ bool AngleFilter::update_exact(const Eigen::Vector3d& f, const Eigen::Matrix2d& 
 
 bool AngleFilter::update_euler(const Eigen::Vector3d& f, const Eigen::Matrix2d& r) {
   const Eigen::Vector2d tilt = fast_math::tilt_from_specific_force(f);
-  const Eigen::Vector2d e(wrap_small(tilt(0) - euler_(0)), tilt(1) - euler_(1));
   Eigen::Vector2d delta;
-  if (!correct(e, r, &delta)) return false;
+  if (!correct(wrap_small(tilt(0) - euler_(0)), tilt(1) - euler_(1), r, &delta)) return false;
   euler_(0) = wrap_angle(euler_(0) + delta(0));
   euler_(1) = std::clamp(euler_(1) + delta(1), -kMaxPitch, kMaxPitch);
   sync_quaternion();

@@ -95,7 +95,9 @@ class AngleFilter {
   void sync_quaternion();
   void finish_step();
   // The Kalman update of §5.5 for H = I: gain, NIS, Joseph-form P; δ = K e. False if refused.
-  bool correct(const Eigen::Vector2d& e, const Eigen::Matrix2d& r, Eigen::Vector2d* delta);
+  // Scalars in and out: these values were just computed as scalars, and a vector load of them
+  // would stall on store forwarding (measured: a fifth of the update's time).
+  bool correct(double e0, double e1, const Eigen::Matrix2d& r, Eigen::Vector2d* delta);
   bool update_exact(const Eigen::Vector3d& f, const Eigen::Matrix2d& r);
   bool update_euler(const Eigen::Vector3d& f, const Eigen::Matrix2d& r);
   void resolve_euler() const;  // fills the unknown parts of euler_ from q (exact mode)

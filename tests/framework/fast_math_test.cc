@@ -146,7 +146,7 @@ TEST(FastMath, RollPitchSinCosAndTiltInnovationMatchTheAngles) {
               : Eigen::Vector3d(u(rng), up(rng), 0.0);
     const Eigen::Vector3d f = g(rng) * rotation::gravity_direction<double>(tilt_angles);
     Eigen::Vector2d got;
-    ASSERT_TRUE(fast_math::tilt_minus_roll_pitch(f, r, t, &got));
+    ASSERT_TRUE(fast_math::tilt_minus_roll_pitch(f, r, t, &got(0), &got(1)));
     const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(f);
     EXPECT_NEAR(got(0), rotation::wrap_angle(tilt(0) - angles(0)), 2e-14) << e.transpose();
     EXPECT_NEAR(got(1), tilt(1) - angles(1), 2e-14) << e.transpose();
@@ -166,7 +166,8 @@ TEST(FastMath, RollPitchSinCosAndTiltInnovationMatchTheAngles) {
   const fast_math::ZyxEntries level = fast_math::zyx_entries(Eigen::Quaterniond::Identity());
   ASSERT_TRUE(fast_math::roll_pitch_sincos(level, &t, &inv_c2));
   Eigen::Vector2d e(7.0, 7.0);
-  EXPECT_FALSE(fast_math::tilt_minus_roll_pitch(Eigen::Vector3d(9.81, 0, 0), level, t, &e));
+  EXPECT_FALSE(
+      fast_math::tilt_minus_roll_pitch(Eigen::Vector3d(9.81, 0, 0), level, t, &e(0), &e(1)));
   EXPECT_EQ(e, Eigen::Vector2d(7.0, 7.0));
 }
 

@@ -55,7 +55,9 @@ inline double atan2(double y, double x) {
   const double t = num / den;                // [0, 1]
   const int k = static_cast<int>(t * 16.0);  // c = k/16 ≤ t: no cancellation below
   const double c = k * (1.0 / 16.0);
-  const double u = (t - c) / (1.0 + t * c);  // [0, 1/16); t − c is exact (Sterbenz)
+  // u ∈ [0, 1/16); t − c is exact (Sterbenz). k = 0 (the filters' small angles) needs no
+  // second division.
+  const double u = k == 0 ? t : (t - c) / (1.0 + t * c);
   // atan u = u + u³·P(u²), P(z) = −1/3 + z/5 − z²/7 + … − z⁶/15, by Estrin's scheme: a few
   // independent products instead of one long Horner chain (latency, not instruction count).
   const double z = u * u, z2 = z * z, z4 = z2 * z2;
@@ -142,13 +144,15 @@ inline rotation::RollPitchTrig<double> roll_pitch_trig(const ZyxEntries& r,
 /// against (r21, r22); pitch: (−f_x, √(f_y² + f_z²)) against (sin θ2, cos θ2) = (t.s2, t.c2), the
 /// unclamped pitch of R from roll_pitch_sincos. One atan2 per axis instead of two, and for a small
 /// difference the most accurate form. False (nothing written) when the tilt's roll is undefined
-/// (f_y = f_z = 0); R must not be at gimbal lock (roll_pitch_sincos returned true).
+/// (f_y = f_z = 0); R must not be at gimbal lock (roll_pitch_sincos returned true). Scalar
+/// outputs (see store_renormalized on store forwarding).
 inline bool tilt_minus_roll_pitch(const Eigen::Vector3d& f, const ZyxEntries& r,
-                                  const rotation::RollPitchTrig<double>& t, Eigen::Vector2d* e) {
+                                  const rotation::RollPitchTrig<double>& t, double* roll,
+                                  double* pitch) {
   const double rho = std::sqrt(f[1] * f[1] + f[2] * f[2]);
   if (!(rho > 0.0)) return false;
-  (*e)[0] = fast_math::atan2(f[1] * r.r22 - f[2] * r.r21, f[2] * r.r22 + f[1] * r.r21);
-  (*e)[1] = fast_math::atan2(-f[0] * t.c2 - rho * t.s2, rho * t.c2 - f[0] * t.s2);
+  *roll = fast_math::atan2(f[1] * r.r22 - f[2] * r.r21, f[2] * r.r22 + f[1] * r.r21);
+  *pitch = fast_math::atan2(-f[0] * t.c2 - rho * t.s2, rho * t.c2 - f[0] * t.s2);
   return true;
 }
 
