@@ -90,19 +90,4 @@ bool DriftFilter::update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d,
   return ok_;
 }
 
-Eigen::Vector2d DriftFilter::euler_rate_drift(const Matrix23& e12) const {
-  if (config_.state == DriftState::kEulerRate) return x_.head<2>();
-  return e12 * x_;
-}
-
-Eigen::Matrix2d DriftFilter::euler_rate_covariance(const Matrix23& e12) const {
-  if (config_.state == DriftState::kEulerRate) return p_.topLeftCorner<2, 2>();
-  return e12 * p_ * e12.transpose();
-}
-
-Eigen::Vector3d DriftFilter::body_correction(const rotation::RollPitchTrig<double>& trig) const {
-  if (config_.state == DriftState::kBodyBias) return x_;
-  return {x_(0), trig.c1 * x_(1), -trig.s1 * x_(1)};  // left columns of E⁻¹ (§1.2)
-}
-
 }  // namespace fusegraph::hybrid

@@ -64,13 +64,32 @@ class DriftFilter {
   void skip() { nis_ = 0.0; }
 
   /// The drift as an Euler rate of roll and pitch, x̂_d (rad/s).
-  Eigen::Vector2d euler_rate_drift(const Matrix23& e12) const;
+  /// (Templates on E_12, inline: the filter passes a block of E(θ̄) without copying it.)
+  template <typename E12>
+  Eigen::Vector2d euler_rate_drift(const Eigen::MatrixBase<E12>& e12) const {
+    if (config_.state == DriftState::kEulerRate) return {x_(0), x_(1)};
+    return e12 * x_;
+  }
   /// Its covariance P_d (2×2), (rad/s)².
-  Eigen::Matrix2d euler_rate_covariance(const Matrix23& e12) const;
+  template <typename E12>
+  Eigen::Matrix2d euler_rate_covariance(const Eigen::MatrixBase<E12>& e12) const {
+    Eigen::Matrix2d out;
+    if (config_.state == DriftState::kEulerRate) {
+      out(0, 0) = p_(0, 0);
+      out(0, 1) = out(1, 0) = p_(0, 1);
+      out(1, 1) = p_(1, 1);
+    } else {
+      out.noalias() = e12 * p_ * e12.transpose();
+    }
+    return out;
+  }
   /// The body-frame rate correction ω_corr with E_12·ω_corr = x̂_d and no yaw-rate part:
   /// kBodyBias: b̂; kEulerRate: E⁻¹(θ̄)·[x̂_d; 0] = (x̂_d1, cosθ1·x̂_d2, −sinθ1·x̂_d2) (§1.2; only
   /// the roll of θ̄ enters).
-  Eigen::Vector3d body_correction(const rotation::RollPitchTrig<double>& trig) const;
+  Eigen::Vector3d body_correction(const rotation::RollPitchTrig<double>& trig) const {
+    if (config_.state == DriftState::kBodyBias) return x_;
+    return {x_(0), trig.c1 * x_(1), -trig.s1 * x_(1)};  // left columns of E⁻¹ (§1.2)
+  }
 
   const DriftFilterConfig& config() const { return config_; }
   int dimension() const { return config_.state == DriftState::kBodyBias ? 3 : 2; }

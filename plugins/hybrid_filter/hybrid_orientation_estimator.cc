@@ -213,7 +213,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   out_.window = n;
 
   // F3 (ALGORITHM §5.5): compensated rate, gated tilt update.
-  const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
+  const auto e12 = e.topRows<2>();  // a view: copying E stalls on store forwarding
   Eigen::Vector3d omega_corr = Eigen::Vector3d::Zero();
   Eigen::Matrix2d p_d = Eigen::Matrix2d::Zero();
   if (!standard) {
