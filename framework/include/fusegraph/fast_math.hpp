@@ -168,19 +168,28 @@ inline Eigen::Vector2d tilt_from_specific_force(const Eigen::Vector3d& f) {
 /// division. Further from 1 (not seen from the callers, checked anyway) it divides. Scalar
 /// stores only: the filters read q back component by component, and a vector load of
 /// separately stored scalars would stall on store forwarding.
+inline double inverse_norm(double n2);
 inline void store_renormalized(double w, double x, double y, double z, Eigen::Quaterniond* q) {
-  const double n2 = (w * w + x * x) + (y * y + z * z);
-  const double s = std::abs(n2 - 1.0) > 1e-8 ? 1.0 / std::sqrt(n2) : 0.5 * (3.0 - n2);
+  const double s = inverse_norm((w * w + x * x) + (y * y + z * z));
   q->w() = w * s;
   q->x() = x * s;
   q->y() = y * s;
   q->z() = z * s;
 }
 
+/// 1/|q| for |q|² = n2 ≈ 1: one Newton step of 1/√n at 1, (3 − n2)/2 (error O((n2 − 1)²));
+/// further from 1 (never for the filters' products of unit quaternions) the exact value.
+inline double inverse_norm(double n2) {
+  return std::abs(n2 - 1.0) > 1e-8 ? 1.0 / std::sqrt(n2) : 0.5 * (3.0 - n2);
+}
+
 /// rotation::propagate_attitude (q ⊗ exp(ω·dt), renormalised) without libm for the rotation
 /// angles of one sample: for |ω·dt| < 0.1 rad (20 rad/s at 200 Hz) cos(φ/2) and sin(φ/2)/φ come
-/// from their Taylor series to φ¹⁰ (truncation < (φ/2)¹²/12! < 5e-25); larger angles use
-/// rotation::.
+/// from their Taylor series to φ¹⁰ (truncation < (φ/2)¹²/12! < 5e-25), evaluated by Estrin's
+/// scheme (three levels instead of a five-deep Horner chain: this is the filter's latency
+/// chain); larger angles use rotation::. The renormalisation factor 1/|q| is taken from the
+/// input q, beside the product rather than after it (exp(φ) is unit to rounding, so the result
+/// is too: |q ⊗ e|·(1/|q|) = |e|).
 inline void propagate_attitude_in_place(Eigen::Quaterniond* q, const Eigen::Vector3d& omega,
                                         double dt) {
   const double px = omega[0] * dt, py = omega[1] * dt, pz = omega[2] * dt;
@@ -189,23 +198,23 @@ inline void propagate_attitude_in_place(Eigen::Quaterniond* q, const Eigen::Vect
     *q = rotation::propagate_attitude<double>(*q, omega, dt);
     return;
   }
-  const double h2 = 0.25 * angle2;  // (φ/2)²; constants as reciprocals (no division)
-  const double w =
-      1.0 - h2 * 0.5 *
-                (1.0 - h2 * (1.0 / 12.0) *
-                           (1.0 - h2 * (1.0 / 30.0) *
-                                      (1.0 - h2 * (1.0 / 56.0) * (1.0 - h2 * (1.0 / 90.0)))));
-  const double k =  // sin(φ/2)/φ
-      0.5 *
-      (1.0 - h2 * (1.0 / 6.0) *
-                 (1.0 - h2 * (1.0 / 20.0) *
-                            (1.0 - h2 * (1.0 / 42.0) *
-                                       (1.0 - h2 * (1.0 / 72.0) * (1.0 - h2 * (1.0 / 110.0))))));
+  const double h = 0.25 * angle2, h2 = h * h, h4 = h2 * h2;  // powers of (φ/2)²
+  // cos(φ/2) = Σ (−h)ⁿ/(2n)!,  sin(φ/2)/φ = ½ Σ (−h)ⁿ/(2n + 1)!   (n = 0..5)
+  constexpr double c2 = 1.0 / 2, c4 = 1.0 / 24, c6 = 1.0 / 720, c8 = 1.0 / 40320,
+                   c10 = 1.0 / 3628800;
+  constexpr double s3 = 1.0 / 6, s5 = 1.0 / 120, s7 = 1.0 / 5040, s9 = 1.0 / 362880,
+                   s11 = 1.0 / 39916800;
+  const double w = ((1.0 - h * c2) + h2 * (c4 - h * c6)) + h4 * (c8 - h * c10);
+  const double k = 0.5 * (((1.0 - h * s3) + h2 * (s5 - h * s7)) + h4 * (s9 - h * s11));
   const double x = k * px, y = k * py, z = k * pz;
-  // q ⊗ (w, x, y, z), the Hamilton product written out (scalar code: no shuffles).
   const double qw = q->w(), qx = q->x(), qy = q->y(), qz = q->z();
-  store_renormalized(qw * w - qx * x - qy * y - qz * z, qw * x + qx * w + qy * z - qz * y,
-                     qw * y - qx * z + qy * w + qz * x, qw * z + qx * y - qy * x + qz * w, q);
+  const double s = inverse_norm((qw * qw + qx * qx) + (qy * qy + qz * qz));
+  // q ⊗ (w, x, y, z)·(1/|q|), the Hamilton product written out; scalar stores (see
+  // store_renormalized).
+  q->w() = (qw * w - qx * x - qy * y - qz * z) * s;
+  q->x() = (qw * x + qx * w + qy * z - qz * y) * s;
+  q->y() = (qw * y - qx * z + qy * w + qz * x) * s;
+  q->z() = (qw * z + qx * y - qy * x + qz * w) * s;
 }
 
 /// The same, returning the propagated attitude.
