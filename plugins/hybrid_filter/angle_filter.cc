@@ -79,9 +79,10 @@ inline double wrap_small(double a) {
 inline void half_angle(double angle, double& c, double& s) {
   const double x = 0.5 * angle, x2 = x * x;
   if (std::abs(x) < 1e-2) {
-    // Multiplications by the reciprocal constants: a division each costs ~13 cycles.
-    c = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0)));
-    s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
+    // Estrin's scheme with reciprocal constants: this is on the filter's latency chain.
+    const double x4 = x2 * x2;
+    c = (1.0 - x2 * (1.0 / 2)) + x4 * ((1.0 / 24) - x2 * (1.0 / 720));
+    s = x * ((1.0 - x2 * (1.0 / 6)) + x4 * ((1.0 / 120) - x2 * (1.0 / 5040)));
   } else {
     c = std::cos(x);
     s = std::sin(x);

@@ -64,9 +64,17 @@ void symmetrize(Eigen::MatrixBase<Derived>& p) {
 /// A Σ Aᵀ for a 2×3 A and a symmetric 3×3 Σ (a noise covariance mapped to two outputs, e.g.
 /// J Σ_a Jᵀ or E_12 Σ_ω E_12ᵀ; ALGORITHM §5.4, §5.5). Symmetric by construction. `diagonal`
 /// (Σ known to be diagonal, the usual case) skips the off-diagonal terms: 18 flops instead of 45.
+// Always inlined: a call costs more than its 18 flops, and the filters' per-sample steps use it
+// two or three times (GCC and Clang; other compilers get a plain inline).
+#if defined(__GNUC__)
+#define FUSEGRAPH_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define FUSEGRAPH_ALWAYS_INLINE inline
+#endif
 template <typename Derived>
-inline Eigen::Matrix2d project_covariance(const Eigen::MatrixBase<Derived>& a,
-                                          const Eigen::Matrix3d& sigma, bool diagonal) {
+FUSEGRAPH_ALWAYS_INLINE Eigen::Matrix2d project_covariance(const Eigen::MatrixBase<Derived>& a,
+                                                           const Eigen::Matrix3d& sigma,
+                                                           bool diagonal) {
   static_assert(Derived::RowsAtCompileTime == 2 && Derived::ColsAtCompileTime == 3, "A is 2×3");
   Eigen::Matrix2d r;
   if (diagonal) {
