@@ -157,6 +157,23 @@ TEST(SimFiles, ScenarioTypoIsAnErrorWithFileLineAndKey) {
   EXPECT_EQ(load_scenario(path).errors.gyro_markov_tau, 50.0);
   std::ofstream(path) << "scenario: walking\nchannels: {gyroscope: {gain: [1, 2]}}\n";
   EXPECT_THROW(load_scenario(path), ConfigError);
+  // A heel strike longer than the dynamic phase (0.4 · 1.0 s) would never be generated.
+  std::ofstream(path) << "scenario: walking\nmotion:\n  gait_period: 1.0\n"
+                         "  quasi_static_fraction: 0.6\n"
+                         "  heel_strike: {enabled: true, duration: 0.4}\n";
+  try {
+    load_scenario(path);
+    FAIL() << "a heel strike that cannot fit must be an error";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.yaml:5"), std::string::npos) << what;
+    EXPECT_NE(what.find("duration"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.4"), std::string::npos) << what;
+  }
+  std::ofstream(path) << "scenario: walking\nmotion:\n  gait_period: 1.0\n"
+                         "  quasi_static_fraction: 0.6\n"
+                         "  heel_strike: {enabled: true, duration: 0.39}\n";
+  EXPECT_EQ(load_scenario(path).walking.heel_strike_duration, 0.39);
 }
 
 TEST(SimFiles, ShippedScenariosLoadAndSaySomethingDifferent) {

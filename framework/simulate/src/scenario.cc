@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
 
 #include "fusegraph/config_tree.hpp"
 
@@ -82,6 +83,15 @@ void parse_walking(const Params& p, WalkingMotionConfig& w) {
   if (w.heel_strike_max < w.heel_strike_min) hs.fail("max", "must be >= min");
   w.heel_strike_duration =
       hs.number("duration", w.heel_strike_duration, "pulse length", Check::positive(), "s");
+  // A pulse must fit in the dynamic phase it lands in; one that cannot fit in the nominal phase
+  // would silently give a walk with no heel strikes at all.
+  const double dynamic_phase = (1.0 - w.quasi_static_fraction) * w.gait_period;
+  if (w.heel_strike && !(w.heel_strike_duration < dynamic_phase)) {
+    hs.fail("duration",
+            "must be shorter than the dynamic phase (1 - quasi_static_fraction) * "
+            "gait_period = " +
+                std::to_string(dynamic_phase) + " s");
+  }
 }
 
 void parse_session(const Params& p, CalibrationSessionConfig& s) {
