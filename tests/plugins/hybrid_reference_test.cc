@@ -38,6 +38,8 @@ class ReferenceHybrid {
   ReferenceHybrid(const HybridConfig& c, const Eigen::Vector3d& euler, const Eigen::Vector3d& bias)
       : c_(c) {
     q_ = rot::euler_to_quaternion<double>(euler);
+    euler_ = euler;
+    seed_euler_ = c_.angle.propagation == Propagation::kEuler;
     p_ = c_.angle.p0 * Eigen::Matrix2d::Identity();
     body_ = c_.drift.state == DriftState::kBodyBias;
     pd_ = c_.drift.p0 * Eigen::Matrix3d::Identity();
@@ -52,7 +54,7 @@ class ReferenceHybrid {
   ReferenceOutput step(const HybridInput& in) {
     const bool standard = c_.mode == HybridMode::kStandard;
     const double t = c_.period, g = c_.angle.gravity;
-    const Eigen::Vector3d theta_bar = rot::quaternion_to_euler<double>(q_);
+    const Eigen::Vector3d theta_bar = seed_euler_ ? euler_ : rot::quaternion_to_euler<double>(q_);
     const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(theta_bar);
     const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
     const Eigen::Matrix<double, 2, 3> j = rot::tilt_jacobian<double>(theta_bar, g);
@@ -110,8 +112,18 @@ class ReferenceHybrid {
       out.drift = body_ ? Eigen::Vector2d(e12 * xd_) : Eigen::Vector2d(xd_.head<2>());
     }
     // F3 (§5.5, exact propagation §13.2).
-    q_ = rot::propagate_attitude<double>(q_, Eigen::Vector3d(in.gyro - omega_corr), t);
-    Eigen::Vector3d theta = rot::quaternion_to_euler<double>(q_);
+    const Eigen::Vector3d omega_c = in.gyro - omega_corr;
+    Eigen::Vector3d theta;
+    if (seed_euler_) {  // the seed's θ⁺ = θ + T E(θ̄) ω_c, pitch held within ±89° (§1.2)
+      theta = euler_ + t * e * omega_c;
+      theta(0) = rot::wrap_angle(theta(0));
+      theta(1) = std::clamp(theta(1), -rot::kMaxPitch, rot::kMaxPitch);
+      theta(2) = rot::wrap_angle(theta(2));
+      q_ = rot::euler_to_quaternion<double>(theta);
+    } else {
+      q_ = rot::propagate_attitude<double>(q_, omega_c, t);
+      theta = rot::quaternion_to_euler<double>(q_);
+    }
     Eigen::Matrix2d q_theta = (e * c_.angle.sigma_gyro * e.transpose()).topLeftCorner<2, 2>() + p_d;
     q_theta.diagonal().array() += c_.angle.sigma_floor * c_.angle.sigma_floor;
     p_ += t * t * q_theta;
@@ -127,9 +139,11 @@ class ReferenceHybrid {
       EXPECT_TRUE(ws.update_with_innovation(x, p_, Eigen::Matrix2d::Identity(), r));
       out.nis = ws.nis();
       theta(0) = rot::wrap_angle(x(0));
-      theta(1) = std::clamp(x(1), -std::numbers::pi / 2, std::numbers::pi / 2);
+      const double pitch_limit = seed_euler_ ? rot::kMaxPitch : std::numbers::pi / 2;
+      theta(1) = std::clamp(x(1), -pitch_limit, pitch_limit);
       q_ = rot::euler_to_quaternion<double>(theta);  // same yaw, corrected roll and pitch
     }
+    euler_ = theta;
     out.q = q_;
     out.euler = theta;
     out.p_theta = p_;
@@ -175,6 +189,8 @@ class ReferenceHybrid {
   Eigen::Matrix2d p_;
   Eigen::Vector3d xd_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d pd_;
+  Eigen::Vector3d euler_;  // the state in the seed's Euler-angle propagation
+  bool seed_euler_ = false;
   bool body_ = false;
   std::vector<Eigen::Vector2d> e_;
   Eigen::Vector2d phi_ = Eigen::Vector2d::Zero(), last_r12_ = Eigen::Vector2d::Zero();
@@ -187,6 +203,7 @@ struct Case {
   DriftState state;
   bool window;  // an external window drives F2
   DriftMeasurement measurement;
+  Propagation propagation = Propagation::kExact;
 };
 
 class HybridReference : public ::testing::TestWithParam<Case> {};
@@ -203,6 +220,7 @@ TEST_P(HybridReference, EstimatorAgreesWithThePlainImplementation) {
   c.mode = k.mode;
   c.internal_window = false;
   c.drift_measurement = k.measurement;
+  c.angle.propagation = k.propagation;
   c.drift.state = k.state;
   c.drift.q_d = s.drift_q;
   c.drift.p_max = 1e-3;
@@ -274,7 +292,12 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"HybridBodyBias", HybridMode::kHybrid, DriftState::kBodyBias, true,
                            DriftMeasurement::kWindow},
                       Case{"Standard", HybridMode::kStandard, DriftState::kEulerRate, false,
-                           DriftMeasurement::kWindow}),
+                           DriftMeasurement::kWindow},
+                      Case{"SeedEulerPropagation", HybridMode::kHybrid, DriftState::kEulerRate,
+                           true, DriftMeasurement::kWindow, Propagation::kEuler},
+                      Case{"StandardEulerPropagation", HybridMode::kStandard,
+                           DriftState::kEulerRate, false, DriftMeasurement::kWindow,
+                           Propagation::kEuler}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
