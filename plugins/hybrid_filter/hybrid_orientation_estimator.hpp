@@ -4,9 +4,10 @@
 // and (n, θ̇_aw, γ_aew); without an external window the estimator runs its own FOAW on the tilt.
 //
 // One step (§5.6, in this order):
-//   θ̄ = last a-posteriori attitude; E(θ̄), E⁻¹, J(θ̄); θ_a = tilt(a); r = E·ω;
+//   θ̄ = last a-posteriori attitude; E(θ̄), E⁻¹, J(θ̄) (from F3's sin/cos of θ̄ and 1/cos θ2);
+//   with a window (external or internal): θ_a = tilt(a); r = E·ω;
 //   φ_g += T·(r_12,k + r_12,k−1)/2 (trapezoidal: see push_window_sample)
-//   QRI = 0: clear the buffers (no window spans a dynamic phase, §4.2 "Buffer rule");
+//   QRI = 0 or no window: clear the buffers (no window spans a dynamic phase, §4.2 "Buffer rule");
 //   QRI = 1: push e = φ_g − θ_a (and θ_a for the internal FOAW)
 //   γ_aew = n ≥ n_min ∧ ‖θ̇_aw‖∞ ≤ ω_max;  γ_d = QRI·γ_aew;  γ_θ = QRI          (§5.2)
 //   F2: predict with (1 − γ_f)·Q_F; if γ_d: y_d = slope_n(e) (window-consistent, default) or

@@ -1,8 +1,12 @@
 // Double-precision replacements for the libm calls on the per-sample hot path of the hybrid
-// filter (DESIGN "Performance"): atan2, the ZYX Euler angles of a rotation matrix, the
-// accelerometer tilt (ALGORITHM §1.3) and the exact one-sample attitude propagation (§1.2, §13.2).
-// Same results as std::atan2 / fusegraph::rotation to rounding (a few ulp, tested against them);
-// special values (zeros, infinities, NaN, tiny ratios) fall back to std::atan2.
+// filter (DESIGN "Performance"): atan2, the ZYX Euler angles of a rotation matrix and their sin/cos
+// (with 1/cos θ2 for E and J), the accelerometer tilt (ALGORITHM §1.3) and the tilt innovation
+// against an attitude in one atan2 per axis, and the exact one-sample attitude propagation (§1.2,
+// §13.2). Same results as std::atan2 / fusegraph::rotation to rounding (a few ulp, tested against
+// them); special values (zeros, infinities, NaN, tiny ratios) fall back to std::atan2.
+// Written for a latency-bound filter step: short dependency chains (Estrin's scheme, square root
+// and division side by side) and scalar stores where the caller reads scalars back (a 16-byte load
+// of separately stored scalars stalls on store forwarding).
 //
 // fast_math::atan2(y, x): |y/x| or |x/y| reduced to t ∈ [0, 1]; c_k = k/16 ≤ t (k = ⌊16t⌋), and
 //   atan t = atan c_k + atan u,  u = (t − c_k)/(1 + t·c_k) ∈ [0, 1/16),
