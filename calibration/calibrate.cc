@@ -30,21 +30,28 @@ void check_log(const ImuLog& log, const CalibrationOptions& o) {
   }
 }
 
-// Pooled within-interval standard deviation of each channel (raw units): the white noise per
-// sample that the fusion (§2.3) weighs with.
+// White noise per sample of each channel (raw units), the σ that the fusion (§2.3) weighs with,
+// from the first differences d_i = x_{i+1} − x_i within each static interval, pooled: a slow
+// change inside an interval (β·ΔT while the temperature soaks, a bias random walk) shifts the
+// differences by a near-constant, which their mean removes, where it would inflate a plain
+// within-interval variance (measured on the simulated session: 1.2–2.3× the true σ). For white
+// noise, with m differences, E[Σ (d_i − d̄)²] = 2σ²(m − 1/m) exactly (d̄ = (x_n − x_0)/m).
 std::vector<double> pooled_noise(const std::vector<std::vector<double>>& channels,
                                  const std::vector<StaticPose>& poses) {
   std::vector<double> out;
   for (const auto& ch : channels) {
-    double s2 = 0.0, dof = 0.0;
+    double s2 = 0.0, weight = 0.0;
     for (const auto& p : poses) {
-      double mean = 0.0;
-      for (std::size_t i = p.span.begin; i < p.span.end; ++i) mean += ch[i];
-      mean /= static_cast<double>(p.span.length());
-      for (std::size_t i = p.span.begin; i < p.span.end; ++i) s2 += (ch[i] - mean) * (ch[i] - mean);
-      dof += static_cast<double>(p.span.length() - 1);
+      if (p.span.length() < 3) continue;
+      const double m = static_cast<double>(p.span.length() - 1);
+      const double mean = (ch[p.span.end - 1] - ch[p.span.begin]) / m;
+      for (std::size_t i = p.span.begin; i + 1 < p.span.end; ++i) {
+        const double d = ch[i + 1] - ch[i] - mean;
+        s2 += d * d;
+      }
+      weight += 2.0 * (m - 1.0 / m);
     }
-    out.push_back(dof > 0.0 ? std::sqrt(s2 / dof) : 0.0);
+    out.push_back(weight > 0.0 ? std::sqrt(s2 / weight) : 0.0);
   }
   return out;
 }

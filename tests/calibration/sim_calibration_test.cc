@@ -60,6 +60,19 @@ TEST(SimCalibration, CeresCalibrationRecoversTheSimulatedChannelModel) {
         k == 0 ? "accelerometer" : "gyroscope", worst_gain[k], worst_offset[k], worst_thermal[k]);
   }
   for (double e : r.norm_errors) EXPECT_LT(std::abs(e), 0.01);  // m/s², every static pose
+
+  // noise_std: the simulator's white noise per sample (SI) times the channel gain, within 5 %
+  // (the estimate pools ~10⁵ samples; the session's temperature soaks and the gyro bias random
+  // walk must not leak into it).
+  const double sigma_si[] = {s.errors.accel_noise_std, s.errors.gyro_noise_std};
+  for (int k = 0; k < 2; ++k) {
+    for (int j = 0; j < sets[k]->size(); ++j) {
+      const ImuChannelCalibration& c = sensors[k]->channels[static_cast<std::size_t>(j)];
+      const double expected = sigma_si[k] * sets[k]->gain(j);
+      EXPECT_NEAR(c.noise_std / expected, 1.0, 0.05) << c.name;
+      std::printf("%s noise_std %.3g V, true %.3g V\n", c.name.c_str(), c.noise_std, expected);
+    }
+  }
 }
 
 }  // namespace
