@@ -166,25 +166,24 @@ inline Eigen::Vector2d tilt_from_specific_force(const Eigen::Vector3d& f) {
           fast_math::atan2(-f[0], std::sqrt(f[1] * f[1] + f[2] * f[2]))};
 }
 
+/// 1/|q| for |q|² = n2 ≈ 1: one Newton step of 1/√n at 1, (3 − n2)/2 (error O((n2 − 1)²));
+/// further from 1 (never for the filters' products of unit quaternions) the exact value.
+inline double inverse_norm(double n2) {
+  return std::abs(n2 - 1.0) > 1e-8 ? 1.0 / std::sqrt(n2) : 0.5 * (3.0 - n2);
+}
+
 /// (w, x, y, z)/|(w, x, y, z)| stored into q, for a product of unit quaternions (unit to
 /// rounding): one Newton step of 1/√n at n = |v|² ≈ 1, v·(3 − n)/2, leaves |v|² − 1 = O(ε²) —
 /// three dependent multiplies on the filter's latency chain instead of a square root and a
 /// division. Further from 1 (not seen from the callers, checked anyway) it divides. Scalar
 /// stores only: the filters read q back component by component, and a vector load of
 /// separately stored scalars would stall on store forwarding.
-inline double inverse_norm(double n2);
 inline void store_renormalized(double w, double x, double y, double z, Eigen::Quaterniond* q) {
   const double s = inverse_norm((w * w + x * x) + (y * y + z * z));
   q->w() = w * s;
   q->x() = x * s;
   q->y() = y * s;
   q->z() = z * s;
-}
-
-/// 1/|q| for |q|² = n2 ≈ 1: one Newton step of 1/√n at 1, (3 − n2)/2 (error O((n2 − 1)²));
-/// further from 1 (never for the filters' products of unit quaternions) the exact value.
-inline double inverse_norm(double n2) {
-  return std::abs(n2 - 1.0) > 1e-8 ? 1.0 / std::sqrt(n2) : 0.5 * (3.0 - n2);
 }
 
 /// rotation::propagate_attitude (q ⊗ exp(ω·dt), renormalised) without libm for the rotation
