@@ -1,1 +1,1 @@
-fusegraph_add_plugin(kalman_filter SOURCES kalman_filter_node.cc kalman_filter_core.cc)
+fusegraph_add_plugin(kalman_filter SOURCES kalman_filter_node.cc)

@@ -117,9 +117,12 @@ void KalmanFilterNode::configure(const Params& p, Ports& ports) {
   previous_input_ = timing == "previous";
   if (describing) has_input_ = true;  // list the optional input too
 
+  x_.resize(n);
+  p_.resize(n, n);
   u_prev_ = Eigen::VectorXd::Zero(std::max(np, 1));
   u_now_ = Eigen::VectorXd::Zero(std::max(np, 1));
-  core_ = make_filter_core(phi_, gamma_, h_, d_mat_, q_, r_);
+  y_corr_.resize(m);
+  ws_ = kalman::KalmanWorkspace<Eigen::Dynamic, Eigen::Dynamic>(n, m);
   if (has_input_)
     ports.input("u", types::vector(std::max(np, 1)), u_in_, "input u[k] (with Gamma or B)");
   ports.input("y", types::vector(m), y_in_, "measurement y[k]; invalid → predict only");
@@ -131,7 +134,8 @@ void KalmanFilterNode::configure(const Params& p, Ports& ports) {
 }
 
 void KalmanFilterNode::reset() {
-  core_->reset(x0_, p0_);
+  x_ = x0_;
+  p_ = p0_;
   u_prev_.setZero();
   steps_ = 0;
 }
@@ -149,24 +153,33 @@ void KalmanFilterNode::step(const Tick& tick) {
     }
   }
   // Predict from k−1 to k (not at k = 0: x0, P0 are the prior of x[0]).  ALGORITHM §4.1
-  if (steps_ > 0) core_->predict(has_input_ ? (previous_input_ ? &u_prev_ : &u_now_) : nullptr);
+  if (steps_ > 0) {
+    if (has_input_) {
+      const Eigen::VectorXd& u = previous_input_ ? u_prev_ : u_now_;
+      ws_.predict(x_, p_, phi_, gamma_, u, q_);
+    } else {
+      ws_.predict(x_, p_, phi_, q_);
+    }
+  }
   if (has_input_) u_prev_ = u_now_;
   ++steps_;
   // Update with y[k] − D u[k] − d, if there is a finite measurement.
   bool updated = false;
   if (y_in_.valid() && y_in_.value().allFinite()) {
-    updated = core_->update(y_in_.value(), obs_offset_, has_input_ ? &u_now_ : nullptr);
+    y_corr_ = y_in_.value() - obs_offset_;
+    if (has_input_) y_corr_.noalias() -= d_mat_ * u_now_;
+    updated = ws_.update(x_, p_, y_corr_, h_, r_);
     if (!updated) ++refused_;
   } else {
     ++missing_y_;
-    core_->skip();
+    ws_.skip();
   }
-  state_out_.set(core_->state(), tick.time);
-  cov_out_.set(core_->covariance(), tick.time);
+  state_out_.set(x_, tick.time);
+  cov_out_.set(p_.reshaped(), tick.time);
   if (updated) {
-    innov_out_.set(core_->innovation(), tick.time);
-    s_out_.set(core_->innovation_covariance(), tick.time);
-    nis_out_.set(core_->nis(), tick.time);
+    innov_out_.set(ws_.innovation(), tick.time);
+    s_out_.set(ws_.S().reshaped(), tick.time);
+    nis_out_.set(ws_.nis(), tick.time);
   } else {
     innov_out_.invalidate(tick.time);
     s_out_.invalidate(tick.time);

@@ -39,19 +39,16 @@
 //   then, if y[k] is valid and finite, the Joseph-form update with y[k] − D u[k] − d.
 // A missing or non-finite input contributes Γ u* = 0 (counted). The filter never emits NaN: an
 // update whose S is not SPD is refused (counted), and the prediction is kept. Timestamps are not
-// used: the model's sample time is fixed by its matrices. Models with n ≤ 6 and m ≤ 2 run on
-// fixed-size matrices (kalman_filter_core.hpp), larger ones on dynamic sizes.
+// used: the model's sample time is fixed by its matrices.
 //
 // Report: measurements_missing, inputs_missing, updates_refused.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <memory>
 
 #include "fusegraph/kalman.hpp"
 #include "fusegraph/node.hpp"
-#include "kalman_filter_core.hpp"
 
 namespace fusegraph::kalman_filter {
 
@@ -69,10 +66,12 @@ class KalmanFilterNode final : public Node {
   Eigen::VectorXd obs_offset_, x0_;
   bool previous_input_ = true;
   bool has_input_ = false;
-  // State: the filter's arithmetic, fixed-size for small models (kalman_filter_core.hpp).
-  std::unique_ptr<FilterCore> core_;
-  Eigen::VectorXd u_prev_, u_now_;
+  // State.
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd p_;
+  Eigen::VectorXd u_prev_, u_now_, y_corr_;
   std::int64_t steps_ = 0;
+  kalman::KalmanWorkspace<Eigen::Dynamic, Eigen::Dynamic> ws_{1, 1};
   // Counters.
   std::int64_t missing_y_ = 0, missing_u_ = 0, refused_ = 0;
   // Ports.

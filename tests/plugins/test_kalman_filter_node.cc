@@ -4,7 +4,6 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "../../plugins/kalman_filter/kalman_filter_core.hpp"
 #include "math_test_util.hpp"
 
 namespace fusegraph::math_test {
@@ -189,51 +188,3 @@ TEST_F(KalmanFilterNodeTest, ConfigurationErrorsNameTheKey) {
 
 }  // namespace
 }  // namespace fusegraph::math_test
-
-// The fixed-size cores (n ≤ 6, m ≤ 2) against the dynamic-size core on the same random models,
-// with inputs, skipped updates and every size the dispatch specialises.
-TEST(KalmanFilterCore, FixedSizesMatchTheDynamicPath) {
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (int n = 1; n <= 6; ++n) {
-    for (int m = 1; m <= 2; ++m) {
-      const int np = 2;
-      Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(n, n);
-      for (int i = 0; i + 1 < n; ++i) phi(i, i + 1) = 0.01;
-      phi *= 0.999;
-      const Eigen::MatrixXd gamma = 0.01 * Eigen::MatrixXd::Random(n, np);
-      const Eigen::MatrixXd h = Eigen::MatrixXd::Random(m, n);
-      const Eigen::MatrixXd d_mat = 0.1 * Eigen::MatrixXd::Random(m, np);
-      const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
-      const Eigen::MatrixXd q = 1e-4 * (a * a.transpose() + Eigen::MatrixXd::Identity(n, n));
-      const Eigen::MatrixXd r = 0.01 * Eigen::MatrixXd::Identity(m, m);
-      const auto fixed = fusegraph::kalman_filter::make_filter_core(phi, gamma, h, d_mat, q, r);
-      const auto dynamic =
-          fusegraph::kalman_filter::make_filter_core(phi, gamma, h, d_mat, q, r, true);
-      const Eigen::VectorXd x0 = Eigen::VectorXd::Random(n), d = Eigen::VectorXd::Random(m);
-      const Eigen::MatrixXd p0 = Eigen::MatrixXd::Identity(n, n);
-      fixed->reset(x0, p0);
-      dynamic->reset(x0, p0);
-      for (int k = 0; k < 300; ++k) {
-        Eigen::VectorXd u(np);
-        u << g(rng), g(rng);
-        fixed->predict(&u);
-        dynamic->predict(&u);
-        if (k % 5 == 3) {
-          fixed->skip();
-          dynamic->skip();
-          continue;
-        }
-        Eigen::VectorXd y(m);
-        for (int i = 0; i < m; ++i) y(i) = g(rng);
-        ASSERT_TRUE(fixed->update(y, d, &u));
-        ASSERT_TRUE(dynamic->update(y, d, &u));
-        ASSERT_NEAR(fixed->nis(), dynamic->nis(), 1e-9 * (1.0 + dynamic->nis()));
-        ASSERT_LT((fixed->innovation() - dynamic->innovation()).cwiseAbs().maxCoeff(), 1e-10);
-      }
-      EXPECT_LT((fixed->state() - dynamic->state()).cwiseAbs().maxCoeff(), 1e-10) << n << m;
-      EXPECT_LT((fixed->covariance() - dynamic->covariance()).cwiseAbs().maxCoeff(), 1e-12)
-          << n << m;
-    }
-  }
-}
