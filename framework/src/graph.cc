@@ -1,6 +1,8 @@
 // Running a built graph: the scheduler (one pass per clock sample) and the textual views.
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 #include "graph_impl.hpp"
 
@@ -11,8 +13,66 @@ Graph::Graph(Graph&&) noexcept = default;
 Graph& Graph::operator=(Graph&&) noexcept = default;
 Graph::~Graph() = default;
 
+namespace {
+
+// The offline nodes (passes() > 1) and, for the replays, every node upstream of them.
+void plan_passes(Graph::Impl& g) {
+  const size_t n = g.nodes.size();
+  std::vector<char> upstream(n, 0), offline(n, 0);
+  std::vector<size_t> todo;
+  g.passes = 1;
+  for (size_t i = 0; i < n; ++i) {
+    const int p = g.nodes[i].node->passes();
+    if (p > 1) {
+      offline[i] = upstream[i] = 1;
+      todo.push_back(i);
+      g.passes = std::max(g.passes, p);
+    }
+  }
+  g.replay_stepped.clear();
+  g.replay_latched.clear();
+  g.replay_reset.clear();
+  g.offline.clear();
+  if (g.passes == 1) return;
+  while (!todo.empty()) {
+    const size_t to = todo.back();
+    todo.pop_back();
+    for (const Connection& c : g.connections) {
+      if (c.to_node != to) continue;
+      if (offline[c.from_node]) {
+        throw std::runtime_error("node '" + g.nodes[c.from_node].name + "' needs " +
+                                 "the whole recording before it emits, and so does '" +
+                                 g.nodes[to].name +
+                                 "' downstream of it: offline nodes cannot "
+                                 "be chained");
+      }
+      if (!upstream[c.from_node]) {
+        upstream[c.from_node] = 1;
+        todo.push_back(c.from_node);
+      }
+    }
+  }
+  upstream[g.clock] = 1;  // the clock is replayed whatever it feeds
+  for (size_t i : g.order) {
+    if (!upstream[i]) continue;
+    Node* node = g.nodes[i].node.get();
+    g.replay_stepped.push_back(node);
+    if (!node->feedthrough()) g.replay_latched.push_back(node);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (offline[i]) {
+      g.offline.push_back(g.nodes[i].node.get());
+    } else if (upstream[i]) {
+      g.replay_reset.push_back(g.nodes[i].node.get());
+    }
+  }
+}
+
+}  // namespace
+
 void Graph::start() {
   for (auto& n : impl_->nodes) n.node->start();
+  plan_passes(*impl_);
   impl_->index = 0;
   impl_->started = true;
   impl_->t0 = std::chrono::steady_clock::now();
@@ -28,6 +88,8 @@ bool Graph::step() {
   return true;
 }
 
+int Graph::passes() const { return impl_->passes; }
+
 void Graph::finish() {
   for (auto& n : impl_->nodes) n.node->finish();
   impl_->seconds =
@@ -41,10 +103,34 @@ void Graph::reset() {
 
 RunSummary Graph::run(const std::function<void(double)>& progress) {
   start();
-  Node* clock = impl_->nodes[impl_->clock].node.get();
-  if (progress) progress(clock->progress());
+  Impl& g = *impl_;
+  Node* clock = g.nodes[g.clock].node.get();
+  // Progress over all passes: pass p covers [p/P, (p+1)/P).
+  const auto report = [&](int pass) {
+    if (!progress) return;
+    const double f = clock->progress();
+    progress(f < 0.0 ? f : (pass + f) / g.passes);
+  };
+  for (int pass = 0; pass + 1 < g.passes; ++pass) {  // the replays of an offline run
+    if (pass > 0) {
+      for (Node* n : g.replay_reset) n->reset();
+    }
+    for (Node* n : g.offline) n->begin_pass(pass);
+    Tick tick{0, 0.0};
+    while (clock->advance(&tick.time)) {
+      for (Node* n : g.replay_stepped) n->step(tick);
+      for (Node* n : g.replay_latched) n->latch();
+      if ((++tick.index & 0xFFFF) == 0) report(pass);
+    }
+  }
+  if (g.passes > 1) {
+    for (Node* n : g.replay_reset) n->reset();
+    for (Node* n : g.offline) n->begin_pass(g.passes - 1);
+    g.index = 0;
+  }
+  report(g.passes - 1);
   while (step()) {
-    if (progress && (impl_->index & 0xFFFF) == 0) progress(clock->progress());
+    if ((impl_->index & 0xFFFF) == 0) report(g.passes - 1);
   }
   finish();
   if (progress) progress(1.0);

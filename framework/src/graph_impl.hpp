@@ -41,10 +41,14 @@ struct Connection {
 struct Graph::Impl {
   std::vector<NodeRecord> nodes;  // in file order
   std::vector<Connection> connections;
-  std::vector<size_t> order;          // execution order (indices into nodes), clock excluded
-  std::vector<Node*> stepped;         // nodes[order[i]].node, for the hot loop
-  std::vector<Node*> latched;         // non-feedthrough nodes
-  size_t clock = 0;                   // index of the clock source
+  std::vector<size_t> order;   // execution order (indices into nodes), clock excluded
+  std::vector<Node*> stepped;  // nodes[order[i]].node, for the hot loop
+  std::vector<Node*> latched;  // non-feedthrough nodes
+  size_t clock = 0;            // index of the clock source
+  // Multi-pass runs (Node::passes()): the nodes that step in the passes before the last one (the
+  // offline nodes and everything upstream of them), and the ones reset before each replay.
+  int passes = 1;
+  std::vector<Node*> replay_stepped, replay_latched, replay_reset, offline;
   std::unique_ptr<double[]> storage;  // every output's values
   std::int64_t index = 0;
   bool started = false;

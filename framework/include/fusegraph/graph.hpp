@@ -66,13 +66,16 @@ class Graph {
   ~Graph();
 
   /// start(), every sample, finish(). `progress` (optional) is called now and then with the
-  /// clock's progress in [0, 1] (negative when unknown).
+  /// clock's progress in [0, 1] (negative when unknown). A graph with an offline node (a node
+  /// whose passes() > 1, such as a smoother) replays its sources that many times; see node.hpp.
   RunSummary run(const std::function<void(double)>& progress = {});
 
-  // Finer control (tests, benchmarks, embedding).
+  // Finer control (tests, benchmarks, embedding), for streaming graphs (passes() == 1).
   void start();
   /// One sample: false when the clock has no more.
   bool step();
+  /// Passes over the recording that run() makes (known after start()).
+  int passes() const;
   void finish();
   void reset();
   RunSummary summary() const;

@@ -11,7 +11,15 @@
 //                              except for a fatal input error (a malformed file row)
 //   latch()                    non-feedthrough nodes only, after every node has stepped
 //   finish()                   once, after the last sample of a successful run (commit outputs)
+//   passes(), begin_pass(p)    offline nodes only: see "Multi-pass runs" below
 //   report(r)                  counters for the run summary (skipped samples, NaN inputs, ...)
+//
+// Multi-pass runs. An offline node (a smoother) must see the whole recording before it can emit
+// the estimate of its first sample. It returns passes() > 1. Graph::run() then replays the clock:
+// in every pass but the last, only that node and the nodes upstream of it step (sinks and other
+// downstream nodes do not), and before each replay the upstream nodes and the sources are
+// reset(), so that they deliver the same samples again. begin_pass(p) tells the node which pass
+// starts; in the last pass every node steps and the node emits sample k's estimate at step k.
 #pragma once
 
 #include <cstdint>
@@ -100,6 +108,11 @@ class Node {
   virtual void reset() {}
   virtual void finish() {}
   virtual void report(Report& /*r*/) const {}
+
+  /// Passes over the recording this node needs (1: streaming; 2: an offline smoother).
+  virtual int passes() const { return 1; }
+  /// Called before pass `pass` (0-based) of a run, after the upstream nodes were reset.
+  virtual void begin_pass(int /*pass*/) {}
 
   /// False for nodes whose outputs at step k depend only on inputs before k (a delay). The graph
   /// may close a cycle through such a node; it steps first and latches its inputs in latch().
