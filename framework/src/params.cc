@@ -265,8 +265,10 @@ std::string Params::required_text(std::string_view key, std::string_view descrip
   return as_text(*this, v, key);
 }
 
-static std::string resolve(const std::string& base, const std::string& p) {
-  if (p.empty() || base.empty()) return p;
+// A relative path is relative to the config file's folder, except one given on the command line
+// (`--set node.path=LOG`), which is relative to the current directory, as a user expects.
+static std::string resolve(const std::string& base, const std::string& p, const Location& where) {
+  if (p.empty() || base.empty() || where.file.starts_with("--set ")) return p;
   std::filesystem::path path(p);
   if (path.is_absolute()) return p;
   return (std::filesystem::path(base) / path).lexically_normal().string();
@@ -282,7 +284,7 @@ std::string Params::path(std::string_view key, std::string_view description) con
   }
   const std::string& s = as_text(*this, v, key);
   if (s.empty()) fail(key, "path is empty");
-  return resolve(state_->base_dir, s);
+  return resolve(state_->base_dir, s, v->where);
 }
 
 std::string Params::optional_path(std::string_view key, std::string_view description) const {
@@ -290,7 +292,7 @@ std::string Params::optional_path(std::string_view key, std::string_view descrip
          {std::string(key), "path", "(none)", "", std::string(description), false});
   auto v = find(key);
   if (!v) return {};
-  return resolve(state_->base_dir, as_text(*this, v, key));
+  return resolve(state_->base_dir, as_text(*this, v, key), v->where);
 }
 
 std::vector<double> Params::numbers(std::string_view key, const std::vector<double>& def,
