@@ -1,0 +1,138 @@
+// AttitudeFilter: 6D attitude (gyroscope + accelerometer) as a velocity-aided error-state Kalman
+// filter. The estimator behind the `attitude_filter` node and both passes of `attitude_smoother`.
+//
+// Idea (ALGORITHM §13.6, VQF's inertial-frame low-pass, written as a Kalman filter). The body's
+// horizontal velocity is bounded: a body that moves comes back, so its dynamic accelerations
+// integrate to almost nothing over a few seconds while gravity does not. The filter integrates
+// the horizontal specific force, rotated into the world frame with the estimated attitude, into
+// a pseudo-velocity v̂. A tilt error ε makes v̂ grow as g·ε·t; the pseudo-measurement "v = 0"
+// with white noise of spectral density r_c pulls the tilt back. At steady state this loop is
+// exactly a 2nd-order Butterworth low-pass of the accelerometer in the inertial frame with cut-off
+// ω_n = √2/τ (README "Why it works"), but as a Kalman filter it also
+//   - takes each sample's own dt (continuous-discrete: R_k = r_c/dt, Q_k = q·dt), so any rate,
+//     jitter or drop-out needs no parameter change;
+//   - estimates the gyro bias jointly: ε̇ = −R·δb couples the bias to the tilt, so the bias is
+//     learnt in motion, in every direction the rotations make observable, and strongly at rest;
+//   - weighs its correction by its own uncertainty: fast after a start or a gap, slow in steady
+//     state, and at rest (zero-velocity update, ZUPT) the tilt and the bias converge in seconds.
+//
+// State (nominal): q (sensor→ENU, unit), b̂ (gyro bias, rad/s), v̂ (horizontal pseudo-velocity,
+// m/s). Error state δx = [δv (2), ε (2, world x/y tilt), δb (3, body)], errors = estimate − true,
+// q̂ = exp(ε)⊗q. Heading is not observable in 6D: it is carried by q, never corrected.
+//   propagate  q̂ ← q̂ ⊗ exp((ω − b̂)·dt),   v̂ ← v̂ + (R̂ a)_xy·dt                          (1)
+//   error      δv̇ = G ε,  G = [[0, g], [−g, 0]];   ε̇ = −R̂_xy δb;   δḃ = w_b                 (2)
+//   covariance P ← F P Fᵀ + diag(0, 0, q_ε dt, q_ε dt, q_b dt ×3),  F = exp(A dt) (exact, A³ = 0)
+//   measure    z = v̂ = δv + v,  v ~ N(0, r_c/dt);   r_c = g² q_ε τ⁴ / 4                      (3)
+//   at rest    z = v̂ with R = r_zupt/dt (ZUPT), and z = ω_lp − b̂ = −δb + n with R = r_b/dt (4)
+//   reset      v̂ −= δv̂,  q̂ ← exp(−ε̂) ⊗ q̂,  b̂ −= δb̂,  δx̂ = 0
+//
+// Robustness: samples beyond the sensor range or non-finite are rejected (counted by the
+// caller); a missing accelerometer sample propagates only; a gap longer than `max_gap` keeps the
+// attitude, resets the tilt covariance and re-acquires the tilt from the next quasi-static
+// sample. A state that has become non-finite is re-initialised from the next good sample.
+//
+// Invariants: q unit; P symmetric positive semi-definite (symmetric update, clamped diagonal);
+// every output finite. No allocation in update().
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+
+#include "rest_detector.hpp"
+
+namespace fusegraph::attitude {
+
+struct AttitudeFilterParams {
+  double tau_acc = 4.0;        // s: averaging time of the dynamic accelerations
+  double gyro_noise = 1.0e-4;  // rad/s/√Hz: gyro white-noise density (tilt random walk)
+  double bias_sigma_init = 0.5 * 0.017453292519943295;      // rad/s: initial bias σ (and its cap)
+  double bias_random_walk = 1.0e-3 * 0.017453292519943295;  // rad/s/√s
+  double bias_max = 5.0 * 0.017453292519943295;             // rad/s: |b̂_i| is clipped here
+  bool estimate_bias = true;  // false: b̂ stays at `initial_bias` (smoother pass 2)
+  Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();  // rad/s
+  double rest_velocity_noise = 1.0e-3;                     // m/s·√s: ZUPT noise density at rest
+  double rest_bias_noise = 3.0e-5;  // rad/s·√s: bias measurement noise density at rest
+  double tilt_sigma_moving = 20.0 * 0.017453292519943295;  // rad: acquired from a moving sample
+  double tilt_sigma_still = 3.0 * 0.017453292519943295;    // rad: acquired at a quasi-static one
+  double quasi_static_accel = 0.5;  // m/s²: | ‖a‖ − g | below this counts as quasi-static
+  double quasi_static_gyro = 0.5;   // rad/s: ‖ω‖ below this counts as quasi-static
+  double max_gap = 1.0;             // s: a longer dt re-acquires the tilt
+  double gravity = 9.81;            // m/s²
+  double accel_max = 160.0;         // m/s²: a larger |a_i| is saturated or absurd: no update
+  double gyro_max = 35.0;           // rad/s: a larger |ω_i| is rejected
+  RestDetectorParams rest;
+  bool rest_updates = true;  // false: no ZUPT or rest bias update (ablation)
+};
+
+/// What happened to one sample (the node counts these).
+enum class SampleUse : std::uint8_t {
+  kUpdated,     // propagated and corrected
+  kPropagated,  // propagated only (no usable accelerometer sample)
+  kRejected,    // gyro missing, non-finite or beyond range: nothing done
+  kReacquired,  // first sample, after a long gap or after a non-finite state: tilt from accel
+};
+
+class AttitudeFilter {
+ public:
+  using ErrorCovariance = Eigen::Matrix<double, 7, 7>;
+
+  explicit AttitudeFilter(const AttitudeFilterParams& params = {});
+  /// Back to the configured start: no attitude yet, b̂ = initial_bias.
+  void reset();
+
+  /// One sample: `gyro` is the body rate over the `dt` seconds that end at this sample, `accel`
+  /// the specific force at it (null when missing). `quasi_static` is external evidence (the
+  /// gravity monitor's QRI) used to re-acquire the tilt; pass false when there is none.
+  /// `nominal_dt` (the running median dt, 0 = unknown): when dt spans several nominal sample
+  /// periods (dropped samples), the rate over the missing ones is interpolated between the
+  /// previous accepted sample and this one instead of holding this sample's rate.
+  SampleUse update(const Eigen::Vector3d& gyro, const Eigen::Vector3d* accel, double dt,
+                   bool quasi_static = false, double nominal_dt = 0.0);
+
+  bool initialized() const { return initialized_; }
+  const Eigen::Quaterniond& orientation() const { return q_; }
+  const Eigen::Vector3d& gyro_bias() const { return bias_; }
+  /// Covariance of the world-frame tilt error (ε_x, ε_y), rad².
+  Eigen::Matrix2d tilt_covariance() const { return p_.block<2, 2>(2, 2); }
+  Eigen::Matrix3d bias_covariance() const { return p_.block<3, 3>(4, 4); }
+  const ErrorCovariance& covariance() const { return p_; }
+  /// The last pseudo-velocity innovation, its covariance S and NIS (valid after kUpdated).
+  const Eigen::Vector2d& innovation() const { return innovation_; }
+  const Eigen::Matrix2d& innovation_covariance() const { return s_; }
+  double nis() const { return nis_; }
+  bool at_rest() const { return rest_.at_rest(); }
+  const AttitudeFilterParams& params() const { return params_; }
+  std::int64_t reacquisitions() const { return reacquisitions_; }
+  std::int64_t recoveries() const { return recoveries_; }
+
+ private:
+  void clear_state();
+  void acquire(const Eigen::Vector3d& accel, double tilt_sigma);
+  static int missing_steps(double dt, double nominal_dt);
+  void integrate(const Eigen::Vector3d& gyro, double dt, int steps);
+  void propagate_covariance(const Eigen::Matrix3d& r, double dt);
+  void correct_velocity(double noise);
+  void correct_bias_at_rest(double noise);
+  void apply_correction(const Eigen::Matrix<double, 7, 1>& dx);
+  bool quasi_static(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) const;
+
+  AttitudeFilterParams params_;
+  double r_c_ = 0.0;  // (m/s)²·s, eq. (3)
+  RestDetector rest_;
+  Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d velocity_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();  // previous accepted rate (drop-outs)
+  Eigen::Vector2d last_accel_world_ = Eigen::Vector2d::Zero();  // and horizontal specific force
+  bool have_last_accel_ = false;
+  ErrorCovariance p_ = ErrorCovariance::Zero();
+  Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
+  double nis_ = 0.0;
+  bool initialized_ = false;
+  bool acquiring_ = false;  // tilt taken from a moving sample: retake it at a quasi-static one
+  std::int64_t reacquisitions_ = 0, recoveries_ = 0;
+};
+
+}  // namespace fusegraph::attitude

@@ -1,0 +1,130 @@
+// Node `attitude_filter` (see attitude_filter_node.hpp).
+#include "attitude_filter_node.hpp"
+
+#include "attitude_params.hpp"
+#include "fusegraph/plugin.hpp"
+#include "fusegraph/rotation.hpp"
+
+namespace fusegraph::attitude {
+
+void AttitudeFilterNode::configure(const Params& p, Ports& ports) {
+  params_ = read_attitude_params(p);
+  ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s (its stamps are the clock)");
+  ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
+  ports.optional_input("qri", types::kFlag, qri_in_,
+                       "quasi-static evidence (gravity_monitor.qri): re-acquire the tilt here");
+  ports.output("quaternion", types::kQuaternion, quaternion_out_, "orientation sensor→ENU");
+  ports.output("euler", types::kEuler, euler_out_, "ZYX roll, pitch, yaw, rad");
+  ports.output("gyro_bias", types::kVector3, bias_out_, "estimated gyro bias, rad/s");
+  ports.output("tilt_covariance", types::covariance(2), tilt_cov_out_,
+               "covariance of the world-frame tilt error, rad²");
+  ports.output("rest", types::kFlag, rest_out_, "rest detected (ZUPT and bias updates)");
+  ports.output("innovation", types::vector(2), innovation_out_, "pseudo-velocity v̂, m/s");
+  ports.output("S", types::covariance(2), s_out_, "innovation covariance, (m/s)²");
+  ports.output("nis", types::kScalar, nis_out_, "normalised innovation squared v̂ᵀS⁻¹v̂");
+}
+
+void AttitudeFilterNode::start() {
+  filter_ = AttitudeFilter(params_);
+  clock_.configure(params_.max_gap);
+  pending_dt_ = 0.0;
+  samples_ = updated_ = propagated_ = rejected_ = missing_gyro_ = missing_accel_ = 0;
+  rest_samples_ = 0;
+}
+
+void AttitudeFilterNode::step(const Tick& tick) {
+  ++samples_;
+  const double t = gyro_in_.valid() ? gyro_in_.stamp() : tick.time;
+  const Eigen::Vector3d gyro = gyro_in_.value();
+  if (!gyro_in_.valid() || !gyro.allFinite()) {
+    ++missing_gyro_;
+    publish(t, false);
+    return;
+  }
+  if (!SampleClock::accepted(clock_.tick(t))) {
+    publish(t, false);
+    return;
+  }
+  Eigen::Vector3d accel;
+  const Eigen::Vector3d* accel_ptr = nullptr;
+  if (accel_in_.valid() && accel_in_.value().allFinite()) {
+    accel = accel_in_.value();
+    accel_ptr = &accel;
+  } else {
+    ++missing_accel_;
+  }
+  const double dt = clock_.dt() + pending_dt_;
+  const SampleUse use = filter_.update(gyro, accel_ptr, dt, qri_in_.on(), clock_.median_dt());
+  pending_dt_ = use == SampleUse::kRejected && filter_.initialized() ? dt : 0.0;
+  switch (use) {
+    case SampleUse::kUpdated:
+      ++updated_;
+      break;
+    case SampleUse::kPropagated:
+      ++propagated_;
+      break;
+    case SampleUse::kRejected:
+      ++rejected_;
+      break;
+    case SampleUse::kReacquired:
+      break;
+  }
+  rest_samples_ += filter_.at_rest() ? 1 : 0;
+  publish(t, use == SampleUse::kUpdated);
+}
+
+void AttitudeFilterNode::publish(double t, bool updated) {
+  if (!filter_.initialized()) {
+    for (OutputPortBase* o :
+         {static_cast<OutputPortBase*>(&quaternion_out_), static_cast<OutputPortBase*>(&euler_out_),
+          static_cast<OutputPortBase*>(&bias_out_), static_cast<OutputPortBase*>(&tilt_cov_out_),
+          static_cast<OutputPortBase*>(&rest_out_), static_cast<OutputPortBase*>(&innovation_out_),
+          static_cast<OutputPortBase*>(&s_out_), static_cast<OutputPortBase*>(&nis_out_)}) {
+      o->invalidate(t);
+    }
+    return;
+  }
+  const Eigen::Quaterniond& q = filter_.orientation();
+  if (quaternion_out_.connected()) quaternion_out_.set(rotation::to_wxyz(q), t);
+  if (euler_out_.connected()) euler_out_.set(rotation::quaternion_to_euler(q), t);
+  if (bias_out_.connected()) bias_out_.set(filter_.gyro_bias(), t);
+  if (tilt_cov_out_.connected()) {
+    const Eigen::Matrix2d c = filter_.tilt_covariance();
+    tilt_cov_out_.set(Eigen::Vector4d(c(0, 0), c(0, 1), c(1, 0), c(1, 1)), t);
+  }
+  if (rest_out_.connected()) rest_out_.set(filter_.at_rest() ? 1.0 : 0.0, t);
+  if (updated) {
+    if (innovation_out_.connected()) innovation_out_.set(filter_.innovation(), t);
+    if (s_out_.connected()) {
+      const Eigen::Matrix2d& s = filter_.innovation_covariance();
+      s_out_.set(Eigen::Vector4d(s(0, 0), s(0, 1), s(1, 0), s(1, 1)), t);
+    }
+    if (nis_out_.connected()) nis_out_.set(filter_.nis(), t);
+  } else {
+    innovation_out_.invalidate(t);
+    s_out_.invalidate(t);
+    nis_out_.invalidate(t);
+  }
+}
+
+void AttitudeFilterNode::report(Report& r) const {
+  r.count("samples", samples_);
+  r.count("corrected", updated_);
+  if (propagated_ > 0)
+    r.count("propagated only", propagated_, "accelerometer missing or beyond accel_max");
+  if (rejected_ > 0) r.count("rejected", rejected_, "gyro beyond gyro_max, or no tilt yet");
+  if (missing_gyro_ > 0) r.count("gyro missing or non-finite", missing_gyro_, "skipped");
+  if (missing_accel_ > 0) r.count("accel missing or non-finite", missing_accel_);
+  r.count("at rest", rest_samples_);
+  r.count("tilt (re-)acquisitions", filter_.reacquisitions());
+  if (filter_.recoveries() > 0) {
+    r.count("state recoveries", filter_.recoveries(), "non-finite state re-initialised");
+  }
+  clock_.report(r);
+}
+
+}  // namespace fusegraph::attitude
+
+FUSEGRAPH_REGISTER_NODE(fusegraph::attitude::AttitudeFilterNode, "attitude_filter",
+                        "6D attitude: velocity-aided error-state KF with gyro bias and rest "
+                        "detection (online)");

@@ -1,0 +1,79 @@
+// read_attitude_params (see attitude_params.hpp). Every default is the value used for every
+// recording (docs/RESULTS.md "Attitude estimator": chosen physically and by cross-validation).
+#include "attitude_params.hpp"
+
+namespace fusegraph::attitude {
+
+AttitudeFilterParams read_attitude_params(const Params& p) {
+  AttitudeFilterParams c;
+  c.tau_acc = p.number("tau_acc_s", c.tau_acc,
+                       "averaging time of the dynamic accelerations (the inertial-frame low-pass "
+                       "time constant; sets the pseudo-velocity noise r_c = g²q_ε τ⁴/4)",
+                       Check::positive(), "s");
+  c.gyro_noise = p.number("gyro_noise_density", c.gyro_noise, "gyro white-noise density",
+                          Check::positive(), "rad/s/√Hz");
+  c.bias_sigma_init = p.number("bias_sigma_init", c.bias_sigma_init,
+                               "initial gyro-bias σ per axis, also the cap of its variance",
+                               Check::positive(), "rad/s");
+  c.bias_random_walk = p.number("bias_random_walk", c.bias_random_walk, "gyro-bias random walk",
+                                Check::nonnegative(), "rad/s/√s");
+  c.bias_max =
+      p.number("bias_max", c.bias_max, "|b̂| per axis is clipped here", Check::positive(), "rad/s");
+  c.estimate_bias = p.boolean("estimate_bias", c.estimate_bias,
+                              "estimate the gyro bias (false: it stays at initial_bias)");
+  const std::vector<double> b0 =
+      p.numbers("initial_bias", {c.initial_bias.x(), c.initial_bias.y(), c.initial_bias.z()},
+                "initial gyro bias (x, y, z)", {}, "rad/s");
+  if (b0.size() != 3) p.fail("initial_bias", "needs 3 numbers");
+  c.initial_bias = Eigen::Vector3d(b0[0], b0[1], b0[2]);
+  c.rest_velocity_noise =
+      p.number("rest_velocity_noise", c.rest_velocity_noise,
+               "zero-velocity update noise density at rest", Check::positive(), "m/s·√s");
+  c.rest_bias_noise = p.number("rest_bias_noise", c.rest_bias_noise,
+                               "bias measurement noise density at rest (low-passed gyro)",
+                               Check::positive(), "rad/s·√s");
+  c.rest_updates =
+      p.boolean("rest_updates", c.rest_updates, "zero-velocity and bias updates while at rest");
+  c.rest.gyro_threshold =
+      p.number("rest_gyro_threshold", c.rest.gyro_threshold,
+               "rest: |ω − ω_lp| and |ω_lp| per axis below this", Check::positive(), "rad/s");
+  c.rest.gyro_max = c.rest.gyro_threshold;
+  c.rest.accel_threshold = p.number("rest_accel_threshold", c.rest.accel_threshold,
+                                    "rest: |a − a_lp| below this", Check::positive(), "m/s²");
+  c.rest.min_duration =
+      p.number("rest_min_s", c.rest.min_duration, "rest: the conditions must hold this long",
+               Check::positive(), "s");
+  c.rest.filter_time =
+      p.number("rest_filter_s", c.rest.filter_time,
+               "rest: time constant of each of the two low-pass sections", Check::positive(), "s");
+  c.tilt_sigma_moving =
+      p.number("tilt_sigma_moving", c.tilt_sigma_moving,
+               "tilt σ after taking it from a moving accelerometer sample (start, long gap)",
+               Check::positive(), "rad");
+  c.tilt_sigma_still =
+      p.number("tilt_sigma_still", c.tilt_sigma_still,
+               "tilt σ after taking it from a quasi-static sample", Check::positive(), "rad");
+  c.quasi_static_accel =
+      p.number("quasi_static_accel", c.quasi_static_accel,
+               "a sample is quasi-static when | ‖a‖ − g | is below this (and ‖ω‖ below "
+               "quasi_static_gyro), or when the qri input says so",
+               Check::positive(), "m/s²");
+  c.quasi_static_gyro = p.number("quasi_static_gyro", c.quasi_static_gyro,
+                                 "quasi-static: ‖ω − b̂‖ below this", Check::positive(), "rad/s");
+  c.max_gap = p.number("max_gap_s", c.max_gap,
+                       "a longer stamp gap is not bridged with the gyro: the tilt is re-acquired",
+                       Check::positive(), "s");
+  c.gravity = p.number("gravity", c.gravity, "gravity magnitude", Check::positive(), "m/s²");
+  c.accel_max = p.number("accel_max", c.accel_max,
+                         "sensor range: a larger |a_i| is saturated or absurd (no correction)",
+                         Check::positive(), "m/s²");
+  c.gyro_max = p.number("gyro_max", c.gyro_max,
+                        "sensor range: a larger |ω_i| is rejected (the sample is skipped)",
+                        Check::positive(), "rad/s");
+  if (c.tilt_sigma_still > c.tilt_sigma_moving) {
+    p.fail("tilt_sigma_still", "must not exceed tilt_sigma_moving");
+  }
+  return c;
+}
+
+}  // namespace fusegraph::attitude

@@ -1,0 +1,117 @@
+// Node `attitude_smoother` (see attitude_smoother_node.hpp).
+#include "attitude_smoother_node.hpp"
+
+#include <stdexcept>
+
+#include "attitude_params.hpp"
+#include "fusegraph/plugin.hpp"
+#include "fusegraph/rotation.hpp"
+
+namespace fusegraph::attitude {
+
+void AttitudeSmootherNode::configure(const Params& p, Ports& ports) {
+  params_ = read_attitude_params(p);
+  ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s (its stamps are the clock)");
+  ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
+  ports.optional_input("qri", types::kFlag, qri_in_,
+                       "quasi-static evidence (gravity_monitor.qri): re-acquire the tilt here");
+  ports.output("quaternion", types::kQuaternion, quaternion_out_, "orientation sensor→ENU");
+  ports.output("euler", types::kEuler, euler_out_, "ZYX roll, pitch, yaw, rad");
+  ports.output("gyro_bias", types::kVector3, bias_out_, "smoothed gyro bias, rad/s");
+  ports.output("gravity", types::kVector3, gravity_out_,
+               "zero-phase low-passed specific force in the gyro frame, m/s²");
+}
+
+void AttitudeSmootherNode::start() {
+  smoother_ = AttitudeSmoother(params_);
+  clock_.configure(params_.max_gap);
+  row_sample_.clear();
+  pass_ = 0;
+  missing_gyro_ = missing_accel_ = rejected_ = 0;
+}
+
+void AttitudeSmootherNode::begin_pass(int pass) {
+  pass_ = pass;
+  if (pass == 1) smoother_.smooth();
+}
+
+void AttitudeSmootherNode::step(const Tick& tick) {
+  if (pass_ == 0) {
+    buffer(tick);
+  } else {
+    emit(tick);
+  }
+}
+
+void AttitudeSmootherNode::buffer(const Tick& tick) {
+  // No output in the buffering pass (nothing downstream steps in it).
+  const Eigen::Vector3d gyro = gyro_in_.value();
+  std::int32_t index = -1;
+  if (!gyro_in_.valid() || !gyro.allFinite()) {
+    ++missing_gyro_;
+  } else if ((gyro.cwiseAbs().array() > params_.gyro_max).any()) {
+    ++rejected_;
+  } else if (SampleClock::accepted(clock_.tick(gyro_in_.stamp()))) {
+    AttitudeSmoother::Sample s;
+    s.t = gyro_in_.stamp();
+    s.gyro = gyro;
+    s.has_accel = accel_in_.valid() && accel_in_.value().allFinite();
+    if (s.has_accel) {
+      s.accel = accel_in_.value();
+    } else {
+      ++missing_accel_;
+    }
+    s.quasi_static = qri_in_.on();
+    index = static_cast<std::int32_t>(smoother_.size());
+    smoother_.add(s);
+  }
+  row_sample_.push_back(index);
+  (void)tick;
+}
+
+void AttitudeSmootherNode::emit(const Tick& tick) {
+  const double t = gyro_in_.valid() ? gyro_in_.stamp() : tick.time;
+  if (tick.index >= static_cast<std::int64_t>(row_sample_.size())) {
+    throw std::runtime_error(name() + ": the second pass delivered more samples than the first");
+  }
+  // A skipped row holds the estimate of the last buffered sample before it.
+  std::int32_t k = row_sample_[static_cast<std::size_t>(tick.index)];
+  if (k >= 0 && smoother_.sample(static_cast<std::size_t>(k)).t != gyro_in_.stamp()) {
+    throw std::runtime_error(name() + ": the input changed between the two passes (stamp " +
+                             std::to_string(gyro_in_.stamp()) + ")");
+  }
+  if (k < 0) {
+    for (std::int64_t i = tick.index; i >= 0 && k < 0; --i) {
+      k = row_sample_[static_cast<std::size_t>(i)];
+    }
+  }
+  if (k < 0 || !smoother_.estimate(static_cast<std::size_t>(k)).valid) {
+    quaternion_out_.invalidate(t);
+    euler_out_.invalidate(t);
+    bias_out_.invalidate(t);
+    gravity_out_.invalidate(t);
+    return;
+  }
+  const AttitudeSmoother::Estimate& e = smoother_.estimate(static_cast<std::size_t>(k));
+  if (quaternion_out_.connected()) quaternion_out_.set(rotation::to_wxyz(e.orientation), t);
+  if (euler_out_.connected()) euler_out_.set(rotation::quaternion_to_euler(e.orientation), t);
+  if (bias_out_.connected()) bias_out_.set(e.gyro_bias, t);
+  if (gravity_out_.connected()) gravity_out_.set(e.lowpassed, t);
+}
+
+void AttitudeSmootherNode::report(Report& r) const {
+  r.count("samples smoothed", static_cast<std::int64_t>(smoother_.size()));
+  r.count("memory, kB",
+          static_cast<std::int64_t>(smoother_.size() * AttitudeSmoother::kBytesPerSample / 1024),
+          "buffered samples and estimates");
+  if (missing_gyro_ > 0) r.count("gyro missing or non-finite", missing_gyro_, "skipped");
+  if (rejected_ > 0) r.count("gyro beyond gyro_max", rejected_, "skipped");
+  if (missing_accel_ > 0) r.count("accel missing or non-finite", missing_accel_);
+  clock_.report(r);
+}
+
+}  // namespace fusegraph::attitude
+
+FUSEGRAPH_REGISTER_NODE(fusegraph::attitude::AttitudeSmootherNode, "attitude_smoother",
+                        "6D attitude over a whole recording: forward-backward smoother of "
+                        "attitude_filter (offline, two passes)");
