@@ -4,14 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fusegraph/fast_math.hpp"
 #include "fusegraph/rotation.hpp"
 
 namespace fusegraph::attitude {
 
 namespace {
-
-using Vector7d = Eigen::Matrix<double, 7, 1>;
-constexpr int kV = 0, kE = 2, kB = 4;  // offsets of δv, ε, δb in the error state
 
 bool within(const Eigen::Vector3d& v, double bound) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
@@ -25,6 +23,10 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
   // ω_n = √2/τ  ⇒  r_c = g² q_ε / ω_n⁴ = g² q_ε τ⁴ / 4   (eq. 3)
   r_c_ = params_.gravity * params_.gravity * params_.gyro_noise * params_.gyro_noise * tau2 * tau2 /
          4.0;
+  q_tilt_ = params_.gyro_noise * params_.gyro_noise;
+  tilt_cap_ = params_.tilt_sigma_moving * params_.tilt_sigma_moving;
+  q_bias_ = params_.bias_random_walk * params_.bias_random_walk;
+  bias_cap_ = params_.bias_sigma_init * params_.bias_sigma_init;
   reset();
 }
 
@@ -39,7 +41,10 @@ void AttitudeFilter::clear_state() {
   bias_ = params_.initial_bias;
   velocity_.setZero();
   have_last_accel_ = false;
-  p_.setZero();
+  transition_ = {};
+  interval_time_ = 0.0;
+  interval_has_accel_ = corrected_ = false;
+  p_.set_zero();
   innovation_.setZero();
   s_.setZero();
   nis_ = 0.0;
@@ -58,93 +63,77 @@ void AttitudeFilter::acquire(const Eigen::Vector3d& accel, double tilt_sigma) {
   const Eigen::Vector3d up = (q_ * accel).normalized();
   q_ = (Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()) * q_).normalized();
   velocity_.setZero();
-  const Eigen::Matrix3d bias_block = p_.block<3, 3>(kB, kB);
-  p_.setZero();
-  const double var = tilt_sigma * tilt_sigma;
-  p_(kE, kE) = p_(kE + 1, kE + 1) = var;
+  have_last_accel_ = false;
+  transition_ = {};
+  interval_time_ = 0.0;
+  interval_has_accel_ = false;
+  const Eigen::Matrix3d bias_block = p_.bb;
+  p_.set_zero();
+  p_.ee.diagonal().setConstant(tilt_sigma * tilt_sigma);
   // δv starts at the size of its own measurement noise at a nominal 100 Hz.
-  p_(kV, kV) = p_(kV + 1, kV + 1) = r_c_ * 100.0;
+  p_.vv.diagonal().setConstant(r_c_ * 100.0);
   if (initialized_) {
-    p_.block<3, 3>(kB, kB) = bias_block;
+    p_.bb = bias_block;
   } else if (params_.estimate_bias) {
-    p_.block<3, 3>(kB, kB).diagonal().setConstant(params_.bias_sigma_init *
-                                                  params_.bias_sigma_init);
+    p_.bb.diagonal().setConstant(params_.bias_sigma_init * params_.bias_sigma_init);
   }
   initialized_ = true;
   ++reacquisitions_;
 }
 
-void AttitudeFilter::propagate_covariance(const Eigen::Matrix3d& r, double dt) {
-  // F = I + A dt + A² dt²/2 (A³ = 0): F_ve = G dt, F_eb = −R_xy dt, F_vb = F_ve F_eb / 2 (eq. 2)
-  const double g = params_.gravity;
-  Eigen::Matrix2d f_ve;
-  f_ve << 0.0, g * dt, -g * dt, 0.0;
-  const Eigen::Matrix<double, 2, 3> f_eb = -dt * r.topRows<2>();
-  const Eigen::Matrix<double, 2, 3> f_vb = 0.5 * f_ve * f_eb;
-  // X = F P, then P = X Fᵀ, block by block.
-  ErrorCovariance x = p_;
-  if (params_.estimate_bias) {
-    x.middleRows<2>(kV) += f_ve * p_.middleRows<2>(kE) + f_vb * p_.middleRows<3>(kB);
-    x.middleRows<2>(kE) += f_eb * p_.middleRows<3>(kB);
-  } else {
-    x.middleRows<2>(kV) += f_ve * p_.middleRows<2>(kE);
+void AttitudeFilter::correct(bool rest) {
+  const double t = interval_time_;
+  p_.propagate(transition_);
+  p_.add_process_noise(t, params_.gravity, q_tilt_, tilt_cap_,
+                       params_.estimate_bias ? q_bias_ : 0.0, bias_cap_);
+  if (interval_has_accel_) {
+    correct_velocity((rest ? params_.rest_velocity_noise * params_.rest_velocity_noise : r_c_) / t);
   }
-  p_ = x;
-  if (params_.estimate_bias) {
-    p_.middleCols<2>(kV) +=
-        x.middleCols<2>(kE) * f_ve.transpose() + x.middleCols<3>(kB) * f_vb.transpose();
-    p_.middleCols<2>(kE) += x.middleCols<3>(kB) * f_eb.transpose();
-  } else {
-    p_.middleCols<2>(kV) += x.middleCols<2>(kE) * f_ve.transpose();
+  if (rest && params_.estimate_bias) {
+    correct_bias_at_rest(params_.rest_bias_noise * params_.rest_bias_noise / t);
   }
-  // Process noise; the tilt and bias variances stop growing at their initial σ (nothing is
-  // learnt in an unobservable direction, and linearisation holds there).
-  const double q_tilt = params_.gyro_noise * params_.gyro_noise * dt;
-  const double tilt_cap = params_.tilt_sigma_moving * params_.tilt_sigma_moving;
-  for (int i = kE; i < kE + 2; ++i) {
-    if (p_(i, i) < tilt_cap) p_(i, i) += q_tilt;
-  }
-  if (params_.estimate_bias) {
-    const double q_bias = params_.bias_random_walk * params_.bias_random_walk * dt;
-    const double bias_cap = params_.bias_sigma_init * params_.bias_sigma_init;
-    for (int i = kB; i < kB + 3; ++i) {
-      if (p_(i, i) < bias_cap) p_(i, i) += q_bias;
-    }
-  }
+  transition_ = {};
+  interval_time_ = 0.0;
+  interval_has_accel_ = false;
 }
 
 void AttitudeFilter::correct_velocity(double noise) {
-  // H = [I₂ 0 0]: S = P_vv + R, K = P_·v S⁻¹, P ← P − K S Kᵀ   (eq. 3)
-  const Eigen::Matrix<double, 7, 2> pv = p_.middleCols<2>(kV);
-  s_ = pv.middleRows<2>(kV);
-  s_.diagonal().array() += noise;
-  const Eigen::Matrix2d s_inv = s_.inverse();
-  const Eigen::Matrix<double, 7, 2> k = pv * s_inv;
+  // H = [I₂ 0 0]: S = P_vv + R, K = P_·v S⁻¹   (eq. 3)
+  const ErrorCovariance::VelocityGain k = p_.condition_on_velocity(noise);
   innovation_ = velocity_;
-  nis_ = innovation_.dot(s_inv * innovation_);
-  p_.noalias() -= k * pv.transpose();
-  apply_correction(k * innovation_);
+  s_ = k.s;
+  nis_ = innovation_.dot(k.s_inv * innovation_);
+  apply_correction(k.v * innovation_, k.e * innovation_, k.b_t.transpose() * innovation_);
 }
 
 void AttitudeFilter::correct_bias_at_rest(double noise) {
   // z = ω_lp (the low-passed gyro at rest) = b + n, H = [0 0 −I₃]   (eq. 4)
-  const Eigen::Matrix<double, 7, 3> pb = p_.middleCols<3>(kB);
-  Eigen::Matrix3d s = pb.middleRows<3>(kB);
-  s.diagonal().array() += noise;
-  const Eigen::Matrix<double, 7, 3> k = -pb * s.inverse();
-  const Eigen::Vector3d y = rest_.gyro_lowpass() - bias_;
-  p_.noalias() -= k * (-pb.transpose());
-  apply_correction(k * y);
+  const Eigen::Matrix<double, 7, 3> k = p_.condition_on_bias(noise);
+  const Eigen::Matrix<double, 7, 1> dx = k * (rest_.gyro_lowpass() - bias_);
+  apply_correction(dx.head<2>(), dx.segment<2>(2), dx.tail<3>());
 }
 
-void AttitudeFilter::apply_correction(const Vector7d& dx) {
-  velocity_ -= dx.segment<2>(kV);
-  const Eigen::Vector3d tilt(dx(kE), dx(kE + 1), 0.0);
-  q_ = (rotation::quaternion_exp<double>(-tilt) * q_).normalized();
-  if (params_.estimate_bias) {
-    bias_ = (bias_ - dx.segment<3>(kB)).cwiseMax(-params_.bias_max).cwiseMin(params_.bias_max);
+void AttitudeFilter::apply_correction(const Eigen::Vector2d& dv, const Eigen::Vector2d& tilt,
+                                      const Eigen::Vector3d& db) {
+  velocity_ -= dv;
+  // q̂ ← exp(−ε̂) ⊗ q̂ with ε̂ = (ε_x, ε_y, 0): a horizontal world-frame rotation, written out.
+  const double ex = -tilt.x(), ey = -tilt.y(), angle2 = ex * ex + ey * ey;
+  double w, k;
+  if (angle2 < 1e-6) {  // series of cos(φ/2) and sin(φ/2)/φ, exact to rounding here
+    w = 1.0 - angle2 * (1.0 / 8.0 - angle2 / 384.0);
+    k = 0.5 - angle2 * (1.0 / 48.0 - angle2 / 3840.0);
+  } else {
+    const double angle = std::sqrt(angle2);
+    w = std::cos(0.5 * angle);
+    k = std::sin(0.5 * angle) / angle;
   }
-  p_ = 0.5 * (p_ + p_.transpose()).eval();
+  const double x = k * ex, y = k * ey;
+  const double qw = q_.w(), qx = q_.x(), qy = q_.y(), qz = q_.z();
+  fast_math::store_renormalized(w * qw - x * qx - y * qy, w * qx + x * qw + y * qz,
+                                w * qy - x * qz + y * qw, w * qz + x * qy - y * qx, &q_);
+  if (params_.estimate_bias) {
+    bias_ = (bias_ - db).cwiseMax(-params_.bias_max).cwiseMin(params_.bias_max);
+  }
 }
 
 int AttitudeFilter::missing_steps(double dt, double nominal_dt) {
@@ -155,7 +144,7 @@ int AttitudeFilter::missing_steps(double dt, double nominal_dt) {
 
 void AttitudeFilter::integrate(const Eigen::Vector3d& gyro, double dt, int steps) {
   if (steps == 1) {
-    q_ = (q_ * rotation::quaternion_exp<double>((gyro - bias_) * dt)).normalized();
+    fast_math::propagate_attitude_in_place(&q_, gyro - bias_, dt);
   } else {
     // Samples were dropped: the rate at the missing instants t_j, j = 1..n, is interpolated
     // linearly between the previous accepted sample (j = 0) and this one (j = n).
@@ -183,8 +172,7 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
     rest_.update(gyro, accel, dt);
     if (accel == nullptr) {  // nothing to take the tilt from yet: wait for the next sample
       if (initialized_) {
-        p_.block<2, 2>(kE, kE).diagonal().setConstant(params_.tilt_sigma_moving *
-                                                      params_.tilt_sigma_moving);
+        p_.ee.diagonal().setConstant(tilt_cap_);
         acquiring_ = true;
       }
       return SampleUse::kRejected;
@@ -207,11 +195,16 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   // (1) strapdown integration of the bias-corrected rate over this sample's dt
   const int steps = missing_steps(dt, nominal_dt);
   integrate(gyro, dt, steps);
-  const Eigen::Matrix3d r = q_.toRotationMatrix();
-  propagate_covariance(r, dt);
+  // The first two rows of R(q̂): all that (1) and (2) need.
+  const double qw = q_.w(), qx = q_.x(), qy = q_.y(), qz = q_.z();
+  ErrorCovariance::Matrix23 r_xy;
+  r_xy << 1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy - qw * qz), 2.0 * (qx * qz + qw * qy),
+      2.0 * (qx * qy + qw * qz), 1.0 - 2.0 * (qx * qx + qz * qz), 2.0 * (qy * qz - qw * qx);
+  transition_.append(dt, params_.gravity, r_xy);
+  interval_time_ += dt;
   SampleUse use = SampleUse::kPropagated;
   if (accel != nullptr) {
-    const Eigen::Vector2d accel_world = r.topRows<2>() * *accel;
+    const Eigen::Vector2d accel_world = r_xy * *accel;
     if (steps == 1 || !have_last_accel_) {
       velocity_ += accel_world * dt;
     } else {  // ∫ a dt over the drop-out with a linearly interpolated a (as for the rate)
@@ -220,15 +213,14 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
     }
     last_accel_world_ = accel_world;
     have_last_accel_ = true;
-    const double noise =
-        rest ? params_.rest_velocity_noise * params_.rest_velocity_noise / dt : r_c_ / dt;
-    correct_velocity(noise);
+    interval_has_accel_ = true;
     use = SampleUse::kUpdated;
   }
-  if (rest && params_.estimate_bias) {
-    correct_bias_at_rest(params_.rest_bias_noise * params_.rest_bias_noise / dt);
-  }
-  if (!q_.coeffs().allFinite() || !p_.allFinite() || !bias_.allFinite() || !velocity_.allFinite()) {
+  corrected_ = interval_time_ >= params_.correction_interval;
+  if (corrected_) correct(rest);
+  // A NaN anywhere reaches these within a correction (cheaper than testing every entry).
+  if (!std::isfinite(q_.w() + q_.x() + q_.y() + q_.z() + bias_.sum() + velocity_.sum() +
+                     p_.vv.trace() + p_.ee.trace() + p_.bb.trace())) {
     // Recovery: forget the state (not the configuration) and re-acquire from the next sample.
     clear_state();
     ++recoveries_;

@@ -21,9 +21,13 @@
 // q̂ = exp(ε)⊗q. Heading is not observable in 6D: it is carried by q, never corrected.
 //   propagate  q̂ ← q̂ ⊗ exp((ω − b̂)·dt),   v̂ ← v̂ + (R̂ a)_xy·dt                          (1)
 //   error      δv̇ = G ε,  G = [[0, g], [−g, 0]];   ε̇ = −R̂_xy δb;   δḃ = w_b                 (2)
-//   covariance P ← F P Fᵀ + diag(0, 0, q_ε dt, q_ε dt, q_b dt ×3),  F = exp(A dt) (exact, A³ = 0)
-//   measure    z = v̂ = δv + v,  v ~ N(0, r_c/dt);   r_c = g² q_ε τ⁴ / 4                      (3)
-//   at rest    z = v̂ with R = r_zupt/dt (ZUPT), and z = ω_lp − b̂ = −δb + n with R = r_b/dt (4)
+//   covariance P ← F P Fᵀ + Q,  F = exp(A dt) (exact, A³ = 0), accumulated over the samples of a
+//              correction interval T (20 ms; the loop's bandwidth is ≈ 0.35 rad/s) and applied
+//              once, with Q for the white tilt noise over T in closed form
+//   measure    z = v̂ = δv + v,  v ~ N(0, r_c/T);   r_c = g² q_ε τ⁴ / 4                       (3)
+//   at rest    z = v̂ with R = r_zupt/T (ZUPT), and z = ω_lp − b̂ = −δb + n with R = r_b/T   (4)
+//   (white noise of density r over T seconds has variance r/T: one correction per interval
+//   carries the information of one per sample, at a fraction of the cost)
 //   reset      v̂ −= δv̂,  q̂ ← exp(−ε̂) ⊗ q̂,  b̂ −= δb̂,  δx̂ = 0
 //
 // Robustness: samples beyond the sensor range or non-finite are rejected (counted by the
@@ -39,6 +43,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
+#include "error_covariance.hpp"
 #include "rest_detector.hpp"
 
 namespace fusegraph::attitude {
@@ -55,12 +60,13 @@ struct AttitudeFilterParams {
   double rest_bias_noise = 3.0e-5;  // rad/s·√s: bias measurement noise density at rest
   double tilt_sigma_moving = 20.0 * 0.017453292519943295;  // rad: acquired from a moving sample
   double tilt_sigma_still = 3.0 * 0.017453292519943295;    // rad: acquired at a quasi-static one
-  double quasi_static_accel = 0.5;  // m/s²: | ‖a‖ − g | below this counts as quasi-static
-  double quasi_static_gyro = 0.5;   // rad/s: ‖ω‖ below this counts as quasi-static
-  double max_gap = 1.0;             // s: a longer dt re-acquires the tilt
-  double gravity = 9.81;            // m/s²
-  double accel_max = 160.0;         // m/s²: a larger |a_i| is saturated or absurd: no update
-  double gyro_max = 35.0;           // rad/s: a larger |ω_i| is rejected
+  double quasi_static_accel = 0.5;    // m/s²: | ‖a‖ − g | below this counts as quasi-static
+  double quasi_static_gyro = 0.5;     // rad/s: ‖ω‖ below this counts as quasi-static
+  double max_gap = 1.0;               // s: a longer dt re-acquires the tilt
+  double correction_interval = 0.02;  // s: P is propagated and corrected at most this often
+  double gravity = 9.81;              // m/s²
+  double accel_max = 160.0;           // m/s²: a larger |a_i| is saturated or absurd: no update
+  double gyro_max = 35.0;             // rad/s: a larger |ω_i| is rejected
   RestDetectorParams rest;
   bool rest_updates = true;  // false: no ZUPT or rest bias update (ablation)
 };
@@ -75,8 +81,6 @@ enum class SampleUse : std::uint8_t {
 
 class AttitudeFilter {
  public:
-  using ErrorCovariance = Eigen::Matrix<double, 7, 7>;
-
   explicit AttitudeFilter(const AttitudeFilterParams& params = {});
   /// Back to the configured start: no attitude yet, b̂ = initial_bias.
   void reset();
@@ -94,10 +98,13 @@ class AttitudeFilter {
   const Eigen::Quaterniond& orientation() const { return q_; }
   const Eigen::Vector3d& gyro_bias() const { return bias_; }
   /// Covariance of the world-frame tilt error (ε_x, ε_y), rad².
-  Eigen::Matrix2d tilt_covariance() const { return p_.block<2, 2>(2, 2); }
-  Eigen::Matrix3d bias_covariance() const { return p_.block<3, 3>(4, 4); }
-  const ErrorCovariance& covariance() const { return p_; }
-  /// The last pseudo-velocity innovation, its covariance S and NIS (valid after kUpdated).
+  const Eigen::Matrix2d& tilt_covariance() const { return p_.ee; }
+  const Eigen::Matrix3d& bias_covariance() const { return p_.bb; }
+  /// The whole 7×7 error covariance, order [δv, ε, δb].
+  Eigen::Matrix<double, 7, 7> covariance() const { return p_.full(); }
+  /// Whether the last update() ended a correction interval (P propagated, v̂ = 0 applied).
+  bool corrected() const { return corrected_; }
+  /// The last pseudo-velocity innovation, its covariance S and NIS (valid when corrected()).
   const Eigen::Vector2d& innovation() const { return innovation_; }
   const Eigen::Matrix2d& innovation_covariance() const { return s_; }
   double nis() const { return nis_; }
@@ -111,14 +118,18 @@ class AttitudeFilter {
   void acquire(const Eigen::Vector3d& accel, double tilt_sigma);
   static int missing_steps(double dt, double nominal_dt);
   void integrate(const Eigen::Vector3d& gyro, double dt, int steps);
-  void propagate_covariance(const Eigen::Matrix3d& r, double dt);
+  /// Ends a correction interval: P ← F P Fᵀ + Q over it, then the updates of eqs. (3), (4).
+  void correct(bool rest);
   void correct_velocity(double noise);
   void correct_bias_at_rest(double noise);
-  void apply_correction(const Eigen::Matrix<double, 7, 1>& dx);
+  /// v̂ −= δv̂, q̂ ← exp(−ε̂) ⊗ q̂, b̂ −= δb̂ (the reset of eq. 4).
+  void apply_correction(const Eigen::Vector2d& dv, const Eigen::Vector2d& tilt,
+                        const Eigen::Vector3d& db);
   bool quasi_static(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) const;
 
   AttitudeFilterParams params_;
-  double r_c_ = 0.0;  // (m/s)²·s, eq. (3)
+  double r_c_ = 0.0;                                                      // (m/s)²·s, eq. (3)
+  double q_tilt_ = 0.0, tilt_cap_ = 0.0, q_bias_ = 0.0, bias_cap_ = 0.0;  // from params_
   RestDetector rest_;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
@@ -126,7 +137,10 @@ class AttitudeFilter {
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();  // previous accepted rate (drop-outs)
   Eigen::Vector2d last_accel_world_ = Eigen::Vector2d::Zero();  // and horizontal specific force
   bool have_last_accel_ = false;
-  ErrorCovariance p_ = ErrorCovariance::Zero();
+  ErrorCovariance p_;
+  ErrorCovariance::Transition transition_;  // F since the last correction
+  double interval_time_ = 0.0;              // s since the last correction
+  bool interval_has_accel_ = false, corrected_ = false;
   Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
   double nis_ = 0.0;

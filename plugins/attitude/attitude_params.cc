@@ -63,6 +63,11 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
   c.max_gap = p.number("max_gap_s", c.max_gap,
                        "a longer stamp gap is not bridged with the gyro: the tilt is re-acquired",
                        Check::positive(), "s");
+  c.correction_interval = p.number(
+      "correction_interval_s", c.correction_interval,
+      "the covariance is propagated and the correction made once per interval of at least this "
+      "length (0: every sample); far below the loop's time constant, it changes nothing but cost",
+      Check::nonnegative(), "s");
   c.gravity = p.number("gravity", c.gravity, "gravity magnitude", Check::positive(), "m/s²");
   c.accel_max = p.number("accel_max", c.accel_max,
                          "sensor range: a larger |a_i| is saturated or absurd (no correction)",

@@ -28,7 +28,7 @@ class ButterworthLowpass {
   void hold(const Eigen::Vector3d& u) { input_ = u; }
   /// Advances by dt seconds.
   void step(double dt) {
-    if (dt != dt_) coefficients(dt);
+    if (std::abs(dt - dt_) > 1e-9 * dt) coefficients(dt);  // regular logs: once
     const Eigen::Vector3d x = phi_(0, 0) * x_ + phi_(0, 1) * rate_ + gamma_(0) * input_;
     rate_ = phi_(1, 0) * x_ + phi_(1, 1) * rate_ + gamma_(1) * input_;
     x_ = x;

@@ -43,7 +43,8 @@ class RestDetector {
       started_ = true;
       return rest_;
     }
-    if (dt != last_dt_) {  // regular logs pay for the exponential once
+    // A regular log pays for the exponential once (its dts differ in the last bits only).
+    if (std::abs(dt - last_dt_) > 1e-9 * dt) {
       last_dt_ = dt;
       alpha_ = -std::expm1(-dt / params_.filter_time);
     }
