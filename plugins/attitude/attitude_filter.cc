@@ -24,7 +24,7 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
   r_c_ = params_.gravity * params_.gravity * params_.gyro_noise * params_.gyro_noise * tau2 * tau2 /
          4.0;
   q_tilt_ = params_.gyro_noise * params_.gyro_noise;
-  tilt_cap_ = params_.tilt_sigma_moving * params_.tilt_sigma_moving;
+  tilt_cap_ = params_.tilt_sigma_max * params_.tilt_sigma_max;
   q_bias_ = params_.bias_random_walk * params_.bias_random_walk;
   bias_cap_ = params_.bias_sigma_init * params_.bias_sigma_init;
   reset();
@@ -49,7 +49,10 @@ void AttitudeFilter::clear_state() {
   s_.setZero();
   nis_ = 0.0;
   initialized_ = false;
-  acquiring_ = false;
+  acquiring_ = acquired_once_ = false;
+  acquisition_ = {};
+  correction_.setIdentity();
+  still_time_ = 0.0;
 }
 
 bool AttitudeFilter::quasi_static(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) const {
@@ -57,28 +60,69 @@ bool AttitudeFilter::quasi_static(const Eigen::Vector3d& gyro, const Eigen::Vect
          (gyro - bias_).norm() < params_.quasi_static_gyro;
 }
 
-void AttitudeFilter::acquire(const Eigen::Vector3d& accel, double tilt_sigma) {
-  // The world-frame rotation about a horizontal axis that brings R̂a onto +z: tilt from the
-  // accelerometer, heading kept.
-  const Eigen::Vector3d up = (q_ * accel).normalized();
-  q_ = (Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()) * q_).normalized();
+void AttitudeFilter::begin_acquisition(const Eigen::Vector3d& accel) {
+  acquiring_ = true;
+  acquisition_ = {};
+  correction_.setIdentity();
+  still_time_ = 0.0;
+  initialized_ = true;
+  ++reacquisitions_;
+  accumulate(accel, 0.0, false);
+}
+
+void AttitudeFilter::accumulate(const Eigen::Vector3d& accel, double dt, bool still) {
+  // The specific force in the gyro frame of the acquisition (q̂ without the tilt correction).
+  const Eigen::Vector3d f = correction_.conjugate() * (q_ * accel);
+  const double w = dt > 0.0 ? dt : 1e-9;  // the first sample counts until others arrive
+  acquisition_.sum_all += w * f;
+  acquisition_.time_all += dt;
+  if (still) {
+    acquisition_.sum_still += w * f;
+    acquisition_.time_still += dt;
+  }
+  // The tilt of the mean (of the quasi-static samples when there are enough of them): the
+  // smallest world-frame rotation that turns it onto +z (heading kept).
+  const Eigen::Vector3d& mean = acquisition_.time_still >= params_.quasi_static_min
+                                    ? acquisition_.sum_still
+                                    : acquisition_.sum_all;
+  const Eigen::Quaterniond frame = correction_.conjugate() * q_;
+  correction_ = Eigen::Quaterniond::FromTwoVectors(mean, Eigen::Vector3d::UnitZ());
+  q_ = (correction_ * frame).normalized();
+}
+
+void AttitudeFilter::end_acquisition(bool at_rest) {
+  acquiring_ = false;
   velocity_.setZero();
   have_last_accel_ = false;
   transition_ = {};
   interval_time_ = 0.0;
   interval_has_accel_ = false;
   const Eigen::Matrix3d bias_block = p_.bb;
+  const bool first = !acquired_once_;
   p_.set_zero();
-  p_.ee.diagonal().setConstant(tilt_sigma * tilt_sigma);
-  // δv starts at the size of its own measurement noise at a nominal 100 Hz.
-  p_.vv.diagonal().setConstant(r_c_ * 100.0);
-  if (initialized_) {
+  // Start at the loop's steady state, as the low-pass it is equivalent to: a larger tilt
+  // variance would make the first seconds a high-bandwidth filter that lets the dynamic
+  // accelerations through (the white-velocity model is optimistic about them). For the double
+  // integrator δv̇ = g·ε, ε̇ = w (q_ε) measured with r_c: with r' = r_c/g²,
+  //   P_εε = √2·q^¾·r'^¼,  P_vε = ±g·√(q·r'),  P_vv = √2·g²·q^¼·r'^¾.
+  const double r1 = r_c_ / (params_.gravity * params_.gravity), q = q_tilt_;
+  const double p_ee = std::sqrt(2.0) * std::pow(q, 0.75) * std::pow(r1, 0.25);
+  const double p_ve = params_.gravity * std::sqrt(q * r1);
+  const double p_vv =
+      std::sqrt(2.0) * params_.gravity * params_.gravity * std::pow(q, 0.25) * std::pow(r1, 0.75);
+  p_.ee.diagonal().setConstant(p_ee);
+  p_.ve(0, 1) = p_ve;
+  p_.ve(1, 0) = -p_ve;
+  // The body may be moving when the acquisition ends, and v̂ starts at 0: δv is then the
+  // body's velocity (a wrong "v = 0" would otherwise be explained by tilt and bias).
+  const double sigma_v = at_rest ? 0.0 : params_.velocity_sigma_acquired;
+  p_.vv.diagonal().setConstant(p_vv + sigma_v * sigma_v);
+  if (!first) {
     p_.bb = bias_block;
   } else if (params_.estimate_bias) {
     p_.bb.diagonal().setConstant(params_.bias_sigma_init * params_.bias_sigma_init);
   }
-  initialized_ = true;
-  ++reacquisitions_;
+  acquired_once_ = true;
 }
 
 void AttitudeFilter::correct(bool rest) {
@@ -166,34 +210,34 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   const Eigen::Vector3d* accel =
       accel_in != nullptr && within(*accel_in, params_.accel_max) ? accel_in : nullptr;
   if (!initialized_ || dt > params_.max_gap) {
-    // Start, or a gap too long to bridge with the gyro: keep the heading, take the tilt from
-    // the accelerometer, and retake it at the first quasi-static sample.
+    // Start, or a gap too long to bridge with the gyro: keep the heading, acquire the tilt anew.
     rest_.reset();
     rest_.update(gyro, accel, dt);
+    last_gyro_ = gyro;
     if (accel == nullptr) {  // nothing to take the tilt from yet: wait for the next sample
-      if (initialized_) {
-        p_.ee.diagonal().setConstant(tilt_cap_);
-        acquiring_ = true;
-      }
+      if (initialized_) acquiring_ = true, acquisition_ = {}, correction_.setIdentity();
       return SampleUse::kRejected;
     }
-    const bool still = quasi_static_evidence || quasi_static(gyro, *accel);
-    acquire(*accel, still ? params_.tilt_sigma_still : params_.tilt_sigma_moving);
-    acquiring_ = !still;
-    last_gyro_ = gyro;
+    begin_acquisition(*accel);
     return SampleUse::kReacquired;
   }
-  if (acquiring_ && accel != nullptr && (quasi_static_evidence || quasi_static(gyro, *accel))) {
-    acquire(*accel, params_.tilt_sigma_still);
-    acquiring_ = false;
-    rest_.update(gyro, accel, dt);
-    last_gyro_ = gyro;
-    return SampleUse::kReacquired;
-  }
-
-  const bool rest = rest_.update(gyro, accel, dt) && params_.rest_updates;
-  // (1) strapdown integration of the bias-corrected rate over this sample's dt
+  const bool at_rest = rest_.update(gyro, accel, dt);
+  const bool rest = at_rest && params_.rest_updates;
   const int steps = missing_steps(dt, nominal_dt);
+  if (acquiring_) {
+    // Acquisition (VQF's start of its low-pass): the tilt is that of the mean specific force in
+    // the gyro frame, over acquire_s, or until rest; quasi-static samples (held for
+    // quasi_static_min, from the qri input or the internal test) are preferred. Nothing is
+    // corrected and no bias is learnt meanwhile: a start in fast motion is a transient.
+    integrate(gyro, dt, steps);
+    if (accel == nullptr) return SampleUse::kPropagated;
+    const bool quasi_static_now = quasi_static_evidence || quasi_static(gyro, *accel);
+    still_time_ = quasi_static_now ? still_time_ + dt : 0.0;
+    accumulate(*accel, dt, still_time_ >= params_.quasi_static_min);
+    if (acquisition_.time_all >= params_.acquire || at_rest) end_acquisition(at_rest);
+    return SampleUse::kUpdated;
+  }
+  // (1) strapdown integration of the bias-corrected rate over this sample's dt
   integrate(gyro, dt, steps);
   // The first two rows of R(q̂): all that (1) and (2) need.
   const double qw = q_.w(), qx = q_.x(), qy = q_.y(), qz = q_.z();

@@ -32,8 +32,14 @@
 //
 // Robustness: samples beyond the sensor range or non-finite are rejected (counted by the
 // caller); a missing accelerometer sample propagates only; a gap longer than `max_gap` keeps the
-// attitude, resets the tilt covariance and re-acquires the tilt from the next quasi-static
-// sample. A state that has become non-finite is re-initialised from the next good sample.
+// attitude and re-acquires the tilt. Acquisition (at the start, which need not be at rest, and
+// after such a gap), as VQF starts its low-pass: for `acquire` seconds (or until rest) the tilt
+// is that of the mean specific force in the gyro-integrated frame — of the quasi-static samples
+// when quasi-static evidence (the qri input, or |‖a‖ − g| and ‖ω‖ small) has held for
+// quasi_static_min — then the filter starts from it at the loop's steady-state covariance
+// (a wide tilt σ would make the first seconds a high-bandwidth filter) and with the body's
+// velocity unknown (σ = velocity_sigma_acquired) when it ends in motion. A state that has become
+// non-finite is re-initialised from the next good sample.
 //
 // Invariants: q unit; P symmetric positive semi-definite (symmetric update, clamped diagonal);
 // every output finite. No allocation in update().
@@ -51,24 +57,26 @@ namespace fusegraph::attitude {
 struct AttitudeFilterParams {
   double tau_acc = 4.0;        // s: averaging time of the dynamic accelerations
   double gyro_noise = 1.0e-4;  // rad/s/√Hz: gyro white-noise density (tilt random walk)
-  double bias_sigma_init = 0.5 * 0.017453292519943295;      // rad/s: initial bias σ (and its cap)
+  double bias_sigma_init = 0.2 * 0.017453292519943295;      // rad/s: initial bias σ (and its cap)
   double bias_random_walk = 1.0e-3 * 0.017453292519943295;  // rad/s/√s
   double bias_max = 5.0 * 0.017453292519943295;             // rad/s: |b̂_i| is clipped here
   bool estimate_bias = true;  // false: b̂ stays at `initial_bias` (smoother pass 2)
   Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();  // rad/s
   double rest_velocity_noise = 1.0e-3;                     // m/s·√s: ZUPT noise density at rest
   double rest_bias_noise = 3.0e-5;  // rad/s·√s: bias measurement noise density at rest
-  double tilt_sigma_moving = 20.0 * 0.017453292519943295;  // rad: acquired from a moving sample
-  double tilt_sigma_still = 3.0 * 0.017453292519943295;    // rad: acquired at a quasi-static one
+  double acquire = 3.0;  // s: the tilt is acquired from the mean specific force over this long
+  double tilt_sigma_max = 20.0 * 0.017453292519943295;  // rad: cap of the tilt σ
   double quasi_static_accel = 0.5;    // m/s²: | ‖a‖ − g | below this counts as quasi-static
   double quasi_static_gyro = 0.5;     // rad/s: ‖ω‖ below this counts as quasi-static
+  double quasi_static_min = 0.5;      // s: quasi-static evidence must hold this long
   double max_gap = 1.0;               // s: a longer dt re-acquires the tilt
   double correction_interval = 0.02;  // s: P is propagated and corrected at most this often
   double gravity = 9.81;              // m/s²
   double accel_max = 160.0;           // m/s²: a larger |a_i| is saturated or absurd: no update
   double gyro_max = 35.0;             // rad/s: a larger |ω_i| is rejected
   RestDetectorParams rest;
-  bool rest_updates = true;  // false: no ZUPT or rest bias update (ablation)
+  double velocity_sigma_acquired = 1.0;  // m/s: velocity σ when the acquisition ends in motion
+  bool rest_updates = true;              // false: no ZUPT or rest bias update (ablation)
 };
 
 /// What happened to one sample (the node counts these).
@@ -115,7 +123,10 @@ class AttitudeFilter {
 
  private:
   void clear_state();
-  void acquire(const Eigen::Vector3d& accel, double tilt_sigma);
+  void begin_acquisition(const Eigen::Vector3d& accel);
+  /// One acquisition sample (weight dt); `still`: also counted as quasi-static.
+  void accumulate(const Eigen::Vector3d& accel, double dt, bool still);
+  void end_acquisition(bool at_rest);
   static int missing_steps(double dt, double nominal_dt);
   void integrate(const Eigen::Vector3d& gyro, double dt, int steps);
   /// Ends a correction interval: P ← F P Fᵀ + Q over it, then the updates of eqs. (3), (4).
@@ -145,7 +156,15 @@ class AttitudeFilter {
   Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
   double nis_ = 0.0;
   bool initialized_ = false;
-  bool acquiring_ = false;  // tilt taken from a moving sample: retake it at a quasi-static one
+  // Acquisition: q̂ = correction_ ⊗ (gyro frame); the mean specific force in that frame.
+  struct Acquisition {
+    Eigen::Vector3d sum_all = Eigen::Vector3d::Zero(), sum_still = Eigen::Vector3d::Zero();
+    double time_all = 0.0, time_still = 0.0;
+  };
+  bool acquiring_ = false, acquired_once_ = false;
+  Acquisition acquisition_;
+  Eigen::Quaterniond correction_ = Eigen::Quaterniond::Identity();
+  double still_time_ = 0.0;  // s of consecutive quasi-static evidence
   std::int64_t reacquisitions_ = 0, recoveries_ = 0;
 };
 

@@ -46,20 +46,27 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
   c.rest.filter_time =
       p.number("rest_filter_s", c.rest.filter_time,
                "rest: time constant of each of the two low-pass sections", Check::positive(), "s");
-  c.tilt_sigma_moving =
-      p.number("tilt_sigma_moving", c.tilt_sigma_moving,
-               "tilt σ after taking it from a moving accelerometer sample (start, long gap)",
+  c.acquire = p.number("acquire_s", c.acquire,
+                       "at the start and after a long gap, the tilt is that of the mean specific "
+                       "force in the gyro frame over this long (or until rest)",
+                       Check::positive(), "s");
+  c.velocity_sigma_acquired =
+      p.number("velocity_sigma_acquired", c.velocity_sigma_acquired,
+               "the body's speed is unknown to this σ when an acquisition ends in motion",
+               Check::nonnegative(), "m/s");
+  c.tilt_sigma_max =
+      p.number("tilt_sigma_max", c.tilt_sigma_max, "the tilt variance stops growing at this σ",
                Check::positive(), "rad");
-  c.tilt_sigma_still =
-      p.number("tilt_sigma_still", c.tilt_sigma_still,
-               "tilt σ after taking it from a quasi-static sample", Check::positive(), "rad");
   c.quasi_static_accel =
       p.number("quasi_static_accel", c.quasi_static_accel,
-               "a sample is quasi-static when | ‖a‖ − g | is below this (and ‖ω‖ below "
-               "quasi_static_gyro), or when the qri input says so",
+               "acquisition: a sample is quasi-static when | ‖a‖ − g | is below this (and ‖ω‖ "
+               "below quasi_static_gyro), or when the qri input says so",
                Check::positive(), "m/s²");
   c.quasi_static_gyro = p.number("quasi_static_gyro", c.quasi_static_gyro,
                                  "quasi-static: ‖ω − b̂‖ below this", Check::positive(), "rad/s");
+  c.quasi_static_min = p.number("quasi_static_min_s", c.quasi_static_min,
+                                "acquisition: quasi-static evidence must hold this long to count",
+                                Check::nonnegative(), "s");
   c.max_gap = p.number("max_gap_s", c.max_gap,
                        "a longer stamp gap is not bridged with the gyro: the tilt is re-acquired",
                        Check::positive(), "s");
@@ -75,9 +82,6 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
   c.gyro_max = p.number("gyro_max", c.gyro_max,
                         "sensor range: a larger |ω_i| is rejected (the sample is skipped)",
                         Check::positive(), "rad/s");
-  if (c.tilt_sigma_still > c.tilt_sigma_moving) {
-    p.fail("tilt_sigma_still", "must not exceed tilt_sigma_moving");
-  }
   return c;
 }
 
