@@ -29,9 +29,11 @@ OFFLINE = os.path.join(ROOT, "configs", "orientation_offline.yaml")
 DEG = 0.017453292519943295
 # Published figures on exactly these 15 trials (../shared/data/README.md).
 VQF = {"online": (0.647, 0.583, 0.720), "offline": (0.502, 0.482, 0.526)}
-# The cross-validation grid: the averaging time of the dynamic accelerations, and the gyro-bias
-# random walk (°/s/√s): the two parameters that set the filter's bandwidth and its bias memory.
-GRID = [(tau, rw) for tau in (3.0, 4.0, 5.0) for rw in (0.5e-3, 1e-3, 2e-3)]
+# The cross-validation grid: the averaging time of the dynamic accelerations (s), the gyro-bias
+# random walk (°/s/√s) and the accelerometer's delay behind the gyro (s): the filter's bandwidth,
+# its bias memory and the sensor's timing.
+GRID = [(tau, rw, d) for tau in (3.0, 4.0, 5.0) for rw in (0.5e-3, 1e-3) for d in (0.0, 0.001, 0.002, 0.003)]
+DEFAULT = (4.0, 1e-3, 0.002)
 
 
 class Compare:
@@ -107,8 +109,9 @@ def table(header, rows):
     return "\n".join(lines) + "\n"
 
 
-def grid_sets(tau, rw):
-    return ["attitude.tau_acc_s=%g" % tau, "attitude.bias_random_walk=%.6g" % (rw * DEG)]
+def grid_sets(tau, rw, delay):
+    return ["attitude.tau_acc_s=%g" % tau, "attitude.bias_random_walk=%.6g" % (rw * DEG),
+            "attitude.accel_delay_s=%g" % delay]
 
 
 def cross_validate(cmp, config, data, names):
@@ -119,9 +122,9 @@ def cross_validate(cmp, config, data, names):
         def fold_mean(p, f):
             return statistics.fmean(results[p][n] for n in fold[f])
         best = min(GRID, key=lambda p: fold_mean(p, fit))
-        rows.append([fit, "τ %g s, bias walk %g °/s/√s" % best, fmt(fold_mean(best, fit)), held,
-                     fmt(fold_mean(best, held)), fmt(fold_mean((4.0, 1e-3), held))])
-    grid_rows = [["%g" % p[0], "%g" % p[1], fmt(statistics.fmean(results[p][n] for n in fold["A"])),
+        rows.append([fit, "τ %g s, bias walk %g °/s/√s, accel delay %g ms" % (best[0], best[1], best[2] * 1e3),
+                     fmt(fold_mean(best, fit)), held, fmt(fold_mean(best, held)), fmt(fold_mean(DEFAULT, held))])
+    grid_rows = [["%g" % p[0], "%g" % p[1], "%g" % (p[2] * 1e3), fmt(statistics.fmean(results[p][n] for n in fold["A"])),
                   fmt(statistics.fmean(results[p][n] for n in fold["B"])),
                   fmt(statistics.fmean(results[p].values()))] for p in GRID]
     return rows, grid_rows
@@ -155,9 +158,11 @@ def main():
         "online": [("defaults", ()), ("no rest updates (ZUPT, rest bias)", ("attitude.rest_updates=false",)),
                    ("no gyro-bias estimation", ("attitude.estimate_bias=false",)),
                    ("τ = 3 s", ("attitude.tau_acc_s=3",)), ("τ = 5 s", ("attitude.tau_acc_s=5",)),
-                   ("a correction every sample", ("attitude.correction_interval_s=0",))],
+                   ("a correction every sample", ("attitude.correction_interval_s=0",)),
+                   ("no accelerometer delay", ("attitude.accel_delay_s=0",))],
         "offline": [("defaults", ()), ("no gyro-bias estimation", ("attitude.estimate_bias=false",)),
-                    ("τ = 3 s", ("attitude.tau_acc_s=3",)), ("τ = 5 s", ("attitude.tau_acc_s=5",))],
+                    ("τ = 3 s", ("attitude.tau_acc_s=3",)), ("τ = 5 s", ("attitude.tau_acc_s=5",)),
+                    ("no accelerometer delay", ("attitude.accel_delay_s=0",))],
     }
     per_trial = {}
     for title, data in datasets:
@@ -177,13 +182,13 @@ def main():
     doc.append("### Cross-validation\n\nFold A = the 8 trials at even positions in name order, fold B = "
                "the other 7. Each grid point is a run over all trials; the fit picks the point with the "
                "lowest mean on one fold, whose mean on the other fold is the held-out figure. The last "
-               "column is the shipped default (τ 4 s, 0.001 °/s/√s) on the held-out fold.\n")
+               "column is the shipped default (τ 4 s, 0.001 °/s/√s, 2 ms) on the held-out fold.\n")
     for mode, config in (("online", ONLINE), ("offline", OFFLINE)):
         rows, grid_rows = cross_validate(cmp, config, args.broad, names)
         doc.append("#### %s\n\n" % mode + table(
             ["fit on", "chosen", "fit mean", "held out", "held-out mean", "default, held out"], rows))
         doc.append("Grid (mean inclination RMSE):\n\n" + table(
-            ["τ (s)", "bias walk (°/s/√s)", "fold A", "fold B", "all"], grid_rows))
+            ["τ (s)", "bias walk (°/s/√s)", "accel delay (ms)", "fold A", "fold B", "all"], grid_rows))
     doc.append("%d compare runs, %.0f s wall with --jobs %d.\n" % (cmp.calls, time.time() - start, args.jobs))
     doc.append(END)
     section = "\n".join(doc) + "\n"

@@ -248,7 +248,9 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   interval_time_ += dt;
   SampleUse use = SampleUse::kPropagated;
   if (accel != nullptr) {
-    const Eigen::Vector2d accel_world = r_xy * *accel;
+    // a was measured accel_delay before this sample: R(t − d)·a = R(t)·exp(−[ω]× d)·a.
+    const Eigen::Vector3d a = *accel - ((gyro - bias_) * params_.accel_delay).cross(*accel);
+    const Eigen::Vector2d accel_world = r_xy * a;
     if (steps == 1 || !have_last_accel_) {
       velocity_ += accel_world * dt;
     } else {  // ∫ a dt over the drop-out with a linearly interpolated a (as for the rate)

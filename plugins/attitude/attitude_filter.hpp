@@ -63,18 +63,25 @@ struct AttitudeFilterParams {
   bool estimate_bias = true;  // false: b̂ stays at `initial_bias` (smoother pass 2)
   Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();  // rad/s
   double rest_velocity_noise = 1.0e-3;                     // m/s·√s: ZUPT noise density at rest
-  double rest_bias_noise = 3.0e-5;  // rad/s·√s: bias measurement noise density at rest
+  // rad/s·√s: bias measurement noise density at rest. The measurement is the low-passed gyro,
+  // whose noise at the frequencies the filter averages over has the gyro's own density: no
+  // smaller than gyro_noise, or the bias σ is overconfident (3e-5 gave errors of 2.1σ RMS).
+  double rest_bias_noise = 1.0e-4;
   double acquire = 3.0;  // s: the tilt is acquired from the mean specific force over this long
   double tilt_sigma_max = 20.0 * 0.017453292519943295;  // rad: cap of the tilt σ
-  double quasi_static_accel = 0.5;    // m/s²: | ‖a‖ − g | below this counts as quasi-static
-  double quasi_static_gyro = 0.5;     // rad/s: ‖ω‖ below this counts as quasi-static
-  double quasi_static_min = 0.5;      // s: quasi-static evidence must hold this long
-  double max_gap = 1.0;               // s: a longer dt re-acquires the tilt
+  double quasi_static_accel = 0.5;  // m/s²: | ‖a‖ − g | below this counts as quasi-static
+  double quasi_static_gyro = 0.5;   // rad/s: ‖ω‖ below this counts as quasi-static
+  double quasi_static_min = 0.5;    // s: quasi-static evidence must hold this long
+  double max_gap = 0.25;  // s: a longer dt is not bridged with the interpolated rate: re-acquire
   double correction_interval = 0.02;  // s: P is propagated and corrected at most this often
   double gravity = 9.81;              // m/s²
   double accel_max = 160.0;           // m/s²: a larger |a_i| is saturated or absurd: no update
   double gyro_max = 35.0;             // rad/s: a larger |ω_i| is rejected
   RestDetectorParams rest;
+  // s: the accelerometer's delay behind the gyro. MEMS accelerometers are usually low-passed
+  // harder than gyros, so their readings lag by a few ms; 2 ms is the value both folds of the
+  // dev BROAD cross-validation choose (docs/RESULTS.md), in the 1-3 ms such filters give.
+  double accel_delay = 0.002;
   double velocity_sigma_acquired = 1.0;  // m/s: velocity σ when the acquisition ends in motion
   bool rest_updates = true;              // false: no ZUPT or rest bias update (ablation)
 };

@@ -1,6 +1,8 @@
 // Node `attitude_filter` (see attitude_filter_node.hpp).
 #include "attitude_filter_node.hpp"
 
+#include <algorithm>
+
 #include "attitude_params.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph/rotation.hpp"
@@ -28,6 +30,7 @@ void AttitudeFilterNode::start() {
   filter_ = AttitudeFilter(params_);
   clock_.configure(params_.max_gap);
   pending_dt_ = 0.0;
+  skipped_run_ = 0;
   samples_ = updated_ = propagated_ = rejected_ = missing_gyro_ = missing_accel_ = 0;
   rest_samples_ = 0;
 }
@@ -42,6 +45,7 @@ void AttitudeFilterNode::step(const Tick& tick) {
     return;
   }
   if (!SampleClock::accepted(clock_.tick(t))) {
+    ++skipped_run_;
     publish(t, false);
     return;
   }
@@ -53,7 +57,13 @@ void AttitudeFilterNode::step(const Tick& tick) {
   } else {
     ++missing_accel_;
   }
-  const double dt = clock_.dt() + pending_dt_;
+  double dt = clock_.dt() + pending_dt_;
+  // Rows skipped for their stamps (a clock set back) still took time: their rotation is lost,
+  // so a run of them longer than max_gap_s counts as a long gap (re-acquire), not as regular.
+  if (static_cast<double>(skipped_run_) * clock_.median_dt() > params_.max_gap) {
+    dt = std::max(dt, 2.0 * params_.max_gap);
+  }
+  skipped_run_ = 0;
   const SampleUse use = filter_.update(gyro, accel_ptr, dt, qri_in_.on(), clock_.median_dt());
   pending_dt_ = use == SampleUse::kRejected && filter_.initialized() ? dt : 0.0;
   switch (use) {

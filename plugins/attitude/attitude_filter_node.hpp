@@ -42,7 +42,8 @@ class AttitudeFilterNode final : public Node {
   AttitudeFilterParams params_;
   AttitudeFilter filter_;
   SampleClock clock_;
-  double pending_dt_ = 0.0;  // time of samples the filter rejected, carried to the next one
+  double pending_dt_ = 0.0;       // time of samples the filter rejected, carried to the next one
+  std::int64_t skipped_run_ = 0;  // rows skipped for their stamps since the last accepted one
   std::int64_t samples_ = 0, updated_ = 0, propagated_ = 0, rejected_ = 0, missing_gyro_ = 0,
                missing_accel_ = 0, rest_samples_ = 0;
   InputPort<3> gyro_in_, accel_in_;

@@ -30,7 +30,8 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
       p.number("rest_velocity_noise", c.rest_velocity_noise,
                "zero-velocity update noise density at rest", Check::positive(), "m/s·√s");
   c.rest_bias_noise = p.number("rest_bias_noise", c.rest_bias_noise,
-                               "bias measurement noise density at rest (low-passed gyro)",
+                               "bias measurement noise density at rest (low-passed gyro); no "
+                               "smaller than gyro_noise_density",
                                Check::positive(), "rad/s·√s");
   c.rest_updates =
       p.boolean("rest_updates", c.rest_updates, "zero-velocity and bias updates while at rest");
@@ -75,6 +76,10 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
       "the covariance is propagated and the correction made once per interval of at least this "
       "length (0: every sample); far below the loop's time constant, it changes nothing but cost",
       Check::nonnegative(), "s");
+  c.accel_delay = p.number("accel_delay_s", c.accel_delay,
+                           "the accelerometer's delay behind the gyro (its harder low-pass); the "
+                           "specific force is rotated with the attitude of its own instant",
+                           Check::range(-0.1, 0.1), "s");
   c.gravity = p.number("gravity", c.gravity, "gravity magnitude", Check::positive(), "m/s²");
   c.accel_max = p.number("accel_max", c.accel_max,
                          "sensor range: a larger |a_i| is saturated or absurd (no correction)",

@@ -49,7 +49,10 @@ void AttitudeSmoother::smooth_bias() {
     for (Estimate& e : estimates_) e.gyro_bias = params_.initial_bias;
     return;
   }
+  // A filter without an attitude yet (no accelerometer sample so far) has learnt nothing: its
+  // bias covariance is zero then, which (S1) would read as certainty, so it is not fused.
   std::vector<Eigen::Matrix3d> bias_cov(n);
+  std::vector<char> forward_started(n);
   AttitudeFilter forward(params_);
   for (std::size_t k = 0; k < n; ++k) {
     const Sample& s = samples_[k];
@@ -57,6 +60,7 @@ void AttitudeSmoother::smooth_bias() {
     forward.update(s.gyro, s.has_accel ? &s.accel : nullptr, dt, s.quasi_static, median_dt_);
     estimates_[k].gyro_bias = forward.gyro_bias();
     bias_cov[k] = forward.bias_covariance();
+    forward_started[k] = forward.initialized();
   }
   // Backwards in time the rates change sign, and so does the bias the filter estimates.
   AttitudeFilterParams reversed = params_;
@@ -78,6 +82,11 @@ void AttitudeSmoother::smooth_bias() {
         const Eigen::Vector3d w = s.gyro + (static_cast<double>(j) / steps) * (next.gyro - s.gyro);
         backward.update(-w, j == 1 ? accel : nullptr, h, j == 1 && s.quasi_static);
       }
+    }
+    if (!backward.initialized()) continue;
+    if (!forward_started[k]) {
+      estimates_[k].gyro_bias = -backward.gyro_bias();
+      continue;
     }
     const Eigen::Matrix3d sum = bias_cov[k] + backward.bias_covariance();
     if (sum.determinant() > 0.0) {  // (S1)
@@ -112,7 +121,10 @@ void AttitudeSmoother::smooth_segment(std::size_t begin, std::size_t end) {
   bool any = false;
   for (std::size_t k = begin; k < end; ++k) {
     if (samples_[k].has_accel) {
-      held = estimates_[k].orientation * samples_[k].accel;
+      // The accelerometer lags the gyro by accel_delay: rotate it back by ω·d first.
+      const Eigen::Vector3d& a = samples_[k].accel;
+      const Eigen::Vector3d w = samples_[k].gyro - estimates_[k].gyro_bias;
+      held = estimates_[k].orientation * (a - (w * params_.accel_delay).cross(a));
       any = true;
     }
     estimates_[k].lowpassed = held;
