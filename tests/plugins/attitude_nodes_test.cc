@@ -46,11 +46,15 @@ std::map<std::string, std::vector<double>> expected_defaults() {
       {"rest_accel_threshold", {c.rest.accel_threshold}},
       {"rest_min_s", {c.rest.min_duration}},
       {"rest_filter_s", {c.rest.filter_time}},
-      {"tilt_sigma_moving", {c.tilt_sigma_moving}},
-      {"tilt_sigma_still", {c.tilt_sigma_still}},
+      {"acquire_s", {c.acquire}},
+      {"velocity_sigma_acquired", {c.velocity_sigma_acquired}},
+      {"tilt_sigma_max", {c.tilt_sigma_max}},
       {"quasi_static_accel", {c.quasi_static_accel}},
       {"quasi_static_gyro", {c.quasi_static_gyro}},
+      {"quasi_static_min_s", {c.quasi_static_min}},
       {"max_gap_s", {c.max_gap}},
+      {"correction_interval_s", {c.correction_interval}},
+      {"accel_delay_s", {c.accel_delay}},
       {"gravity", {c.gravity}},
       {"accel_max", {c.accel_max}},
       {"gyro_max", {c.gyro_max}},
@@ -99,6 +103,7 @@ TEST_P(AttitudeNodeParams, EveryListedDefaultIsTheParamsStructDefault) {
     }
   }
   EXPECT_EQ(listed.size(), expected.size()) << "a parameter is not listed";
+  EXPECT_EQ(listed.size(), 26u);
   // And the values the node configures from no parameters at all are the struct, exactly.
   const AttitudeFilterParams read = attitude::read_attitude_params(Params::describe());
   const AttitudeFilterParams c;
@@ -117,11 +122,15 @@ TEST_P(AttitudeNodeParams, EveryListedDefaultIsTheParamsStructDefault) {
   EXPECT_EQ(read.rest.accel_threshold, c.rest.accel_threshold);
   EXPECT_EQ(read.rest.min_duration, c.rest.min_duration);
   EXPECT_EQ(read.rest.filter_time, c.rest.filter_time);
-  EXPECT_EQ(read.tilt_sigma_moving, c.tilt_sigma_moving);
-  EXPECT_EQ(read.tilt_sigma_still, c.tilt_sigma_still);
+  EXPECT_EQ(read.acquire, c.acquire);
+  EXPECT_EQ(read.velocity_sigma_acquired, c.velocity_sigma_acquired);
+  EXPECT_EQ(read.tilt_sigma_max, c.tilt_sigma_max);
   EXPECT_EQ(read.quasi_static_accel, c.quasi_static_accel);
   EXPECT_EQ(read.quasi_static_gyro, c.quasi_static_gyro);
+  EXPECT_EQ(read.quasi_static_min, c.quasi_static_min);
   EXPECT_EQ(read.max_gap, c.max_gap);
+  EXPECT_EQ(read.correction_interval, c.correction_interval);
+  EXPECT_EQ(read.accel_delay, c.accel_delay);
   EXPECT_EQ(read.gravity, c.gravity);
   EXPECT_EQ(read.accel_max, c.accel_max);
   EXPECT_EQ(read.gyro_max, c.gyro_max);
@@ -157,19 +166,24 @@ TEST_P(AttitudeNodeErrors, BadValuesAreConfigErrorsNamingTheKey) {
   };
   expect_error("tau_acc_s: -1.0", "tau_acc_s");
   expect_error("tau_acc_s: 0", "tau_acc_s");
-  expect_error("tilt_sigma_still: 0.1, tilt_sigma_moving: 0.05", "tilt_sigma_still");
-  expect_error("tilt_sigma_still: 0.5", "tilt_sigma_still");  // > the default moving σ 0.35
   expect_error("gyro_noise_density: -1e-4", "gyro_noise_density");
   expect_error("rest_min_s: 0", "rest_min_s");
   expect_error("bias_random_walk: -1", "bias_random_walk");
   expect_error("initial_bias: [0.0, 0.0]", "initial_bias");
   expect_error("estimate_bias: 3", "estimate_bias");
   expect_error("tau_acc: 4", "tau_acc");  // unknown (the key is tau_acc_s)
+  expect_error("acquire_s: 0", "acquire_s");
+  expect_error("tilt_sigma_max: 0", "tilt_sigma_max");
+  expect_error("velocity_sigma_acquired: -0.5", "velocity_sigma_acquired");
+  expect_error("quasi_static_min_s: -0.1", "quasi_static_min_s");
+  expect_error("correction_interval_s: -0.02", "correction_interval_s");
+  expect_error("accel_delay_s: 0.2", "accel_delay_s");  // beyond ±0.1 s
+  expect_error("max_gap_s: 0", "max_gap_s");
   // A good value next to them is accepted.
   EXPECT_NO_THROW(test_support::build_graph(
       replace_all(
           replace_all(pipeline_yaml(csv_source_yaml(), GetParam(),
-                                    "tau_acc_s: 2.0, tilt_sigma_still: 0.05", {"quaternion"}),
+                                    "tau_acc_s: 2.0, accel_delay_s: -0.003, correction_interval_s: 0", {"quaternion"}),
                       "LOG", log),
           "OUT", tmp_.path("o.csv")),
       tmp_.root().string()));
@@ -225,6 +239,47 @@ TEST_F(AttitudeNodes, FilterNodeWritesWhatTheFilterComputes) {
   }
   // Shortest exact text both ways: the node's doubles come back unchanged.
   EXPECT_EQ(worst, 0.0);
+}
+
+TEST_F(AttitudeNodes, FilterNodeInnovationIsValidExactlyAtTheCorrections) {
+  // The pseudo-velocity innovation, S and NIS exist once per correction interval (20 ms: every
+  // second or third sample at 100 Hz) and not during an acquisition; a row in between must not
+  // repeat the last one as valid (a NIS average over the output would count each correction
+  // twice and every acquisition sample as NIS 0).
+  const std::vector<ImuSample> data = node_log();
+  const CsvTable out = run_pipeline(
+      tmp_, pipeline_yaml(csv_source_yaml(), "attitude_filter", "", {"nis", "innovation"}),
+      write_log(tmp_, data));
+  ASSERT_EQ(out.rows.size(), data.size());
+  const int cn = out.column("nis"), ci = out.column("innovation");
+  ASSERT_GE(cn, 0);
+  ASSERT_GE(ci, 0);
+  NodeLikeDriver d;
+  int valid = 0, corrections = 0, mismatched = 0;
+  double worst = 0.0, nis_sum = 0.0;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const bool fed = d.feed(data[k]);
+    const bool correction =
+        fed && d.last_use == attitude::SampleUse::kUpdated && d.filter.corrected();
+    const bool is_valid = !std::isnan(out.rows[k][cn]);
+    corrections += correction;
+    valid += is_valid;
+    mismatched += correction != is_valid;
+    if (correction && is_valid) {
+      worst = std::max(worst, std::abs(out.rows[k][cn] - d.filter.nis()));
+      for (int i = 0; i < 2; ++i) {
+        worst = std::max(worst, std::abs(out.rows[k][ci + i] - d.filter.innovation()(i)));
+      }
+      nis_sum += d.filter.nis();
+    }
+  }
+  std::printf("innovation rows valid %d, corrections with an accelerometer sample %d of %zu "
+              "rows, mismatched %d; mean NIS %.3f\n",
+              valid, corrections, data.size(), mismatched, nis_sum / std::max(1, corrections));
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_GT(corrections, static_cast<int>(data.size()) / 3);  // every 2nd-3rd row, after 1.5 s
+  EXPECT_LT(corrections, static_cast<int>(data.size()) / 2 + 1);
+  EXPECT_EQ(worst, 0.0);  // shortest exact text both ways
 }
 
 TEST_F(AttitudeNodes, SmootherNodeWritesOneRowPerInputRowEqualToTheSmoother) {

@@ -26,44 +26,85 @@ using attitude::AttitudeSmoother;
 
 class AttitudeConstantRotation : public ::testing::TestWithParam<Eigen::Vector3d> {};
 
-TEST_P(AttitudeConstantRotation, IntegratesExactlyWithJitteredStamps) {
-  // q(t) = q0 ⊗ exp(ω t): the body rate is ω at every instant, so every gyro sample is ω, and
-  // the accelerometer reads q(t)⁻¹ (g ẑ) (no dynamic acceleration, no noise).
-  const Eigen::Vector3d omega = GetParam().normalized() * 1.0;  // 1 rad/s
+// q(t) = q0 ⊗ exp(ω t): the body rate is ω at every instant, so every gyro sample is ω, and the
+// accelerometer reads q(t − d)⁻¹ (g ẑ) (no dynamic acceleration, no noise) when it lags by d.
+// Returns the worst orientation error over 10 s of ±30 % jittered stamps, the heading the first
+// sample chose taken out (the estimate is Rz(ψ) ⊗ q(t)), and the tilt of that first estimate.
+struct RotationRun {
+  double worst = 0.0, worst_after_acquisition = 0.0, tilt0 = 0.0, bias = 0.0;
+  int samples = 0;
+};
+RotationRun rotate(const Eigen::Vector3d& axis, double delay, const AttitudeFilterParams& p) {
+  const Eigen::Vector3d omega = axis.normalized() * 1.0;  // 1 rad/s
   const Eigen::Quaterniond q0 =
       Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()));
   auto truth = [&](double t) {
     return q0 * Eigen::Quaterniond(Eigen::AngleAxisd(t, omega.normalized()));
   };
-  NodeLikeDriver d;
+  NodeLikeDriver d(p);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> jitter(0.7, 1.3);  // ±30 %
   Eigen::Quaterniond heading = Eigen::Quaterniond::Identity();
-  double t = 0.0, worst = 0.0, worst_tilt0 = 0.0;
-  int samples = 0;
+  RotationRun r;
+  double t = 0.0;
   while (t <= 10.0) {
     const Eigen::Quaterniond q = truth(t);
-    const Eigen::Vector3d accel = q.conjugate() * Eigen::Vector3d(0.0, 0.0, 9.81);
-    ASSERT_TRUE(d.feed(t, omega, &accel));
-    ASSERT_TRUE(d.filter.initialized());
-    if (samples == 0) {
+    const Eigen::Vector3d accel = truth(t - delay).conjugate() * Eigen::Vector3d(0.0, 0.0, 9.81);
+    EXPECT_TRUE(d.feed(t, omega, &accel));
+    EXPECT_TRUE(d.filter.initialized());
+    if (r.samples == 0) {
       // The first sample takes the tilt from the accelerometer and keeps an arbitrary heading:
       // the estimate is Rz(ψ) ⊗ q(0), a pure rotation about the world vertical.
       heading = d.filter.orientation() * q.conjugate();
-      const Eigen::Vector3d axis = rotation_vector(heading);
-      worst_tilt0 = axis.head<2>().norm();
+      r.tilt0 = rotation_vector(heading).head<2>().norm();
+      heading = Eigen::Quaterniond(Eigen::AngleAxisd(rotation_vector(heading).z(),
+                                                     Eigen::Vector3d::UnitZ()));
     }
-    worst = std::max(worst, angle_between(heading.conjugate() * d.filter.orientation(), q));
-    ++samples;
+    const double e = angle_between(heading.conjugate() * d.filter.orientation(), q);
+    r.worst = std::max(r.worst, e);
+    if (t > p.acquire + 0.1) r.worst_after_acquisition = std::max(r.worst_after_acquisition, e);
+    ++r.samples;
     t += 0.01 * jitter(rng);
   }
+  r.bias = d.filter.gyro_bias().norm();
+  return r;
+}
+
+TEST_P(AttitudeConstantRotation, IntegratesExactlyWithJitteredStamps) {
+  AttitudeFilterParams p;
+  p.accel_delay = 0.0;  // the accelerometer here has no delay
+  const RotationRun r = rotate(GetParam(), 0.0, p);
   std::printf(
       "ω axis [%.2f %.2f %.2f]: %d samples over 10 s, worst orientation error %.2e rad, "
       "initial tilt %.2e rad, bias %.2e rad/s\n",
-      omega(0), omega(1), omega(2), samples, worst, worst_tilt0, d.filter.gyro_bias().norm());
-  EXPECT_LT(worst_tilt0, 1e-12);
-  EXPECT_LT(worst, 1e-8);  // measured ≤ 1.6e-14: rounding of ~1000 exponentials
-  EXPECT_LT(d.filter.gyro_bias().norm(), 1e-10);  // nothing to learn: nothing learnt
+      GetParam()(0), GetParam()(1), GetParam()(2), r.samples, r.worst, r.tilt0, r.bias);
+  // The acquisition's mean force in the gyro frame is g ẑ exactly, the pseudo-velocity stays 0:
+  // nothing but the rounding of ~1000 exponentials and of the mean. Measured ≤ 3e-15 rad
+  // (tilt0), ≤ 1.6e-14 rad (worst); asserted 1e-12 and 1e-8.
+  EXPECT_LT(r.tilt0, 1e-12);
+  EXPECT_LT(r.worst, 1e-8);
+  EXPECT_LT(r.bias, 1e-10);  // nothing to learn: nothing learnt
+}
+
+TEST_P(AttitudeConstantRotation, CompensatesTheAccelerometerDelay) {
+  // The accelerometer 2 ms behind the gyro. Not compensated (accel_delay_s 0), the force is
+  // rotated with an attitude ω·d = 2 mrad ahead: a constant horizontal force error of up to
+  // g·ω·d in the world frame, i.e. a tilt error up to ω·d. Compensated to first order, what is
+  // left is the second-order term g·(ωd)²/2: a tilt of (ωd)²/2 = 2e-6 rad.
+  const double d = 0.002;
+  AttitudeFilterParams off, on;
+  off.accel_delay = 0.0;
+  on.accel_delay = d;
+  const RotationRun r_off = rotate(GetParam(), d, off), r_on = rotate(GetParam(), d, on);
+  // The tilt the delay makes: the angle between ω_w × ẑ's rotation... the bound ω·d·|sin θ|,
+  // θ between the world-frame rate and the vertical.
+  std::printf(
+      "ω axis [%.2f %.2f %.2f], accelerometer 2 ms late: worst error after the acquisition "
+      "%.2e rad uncompensated, %.2e rad compensated (first sample's tilt %.2e / %.2e rad)\n",
+      GetParam()(0), GetParam()(1), GetParam()(2), r_off.worst_after_acquisition,
+      r_on.worst_after_acquisition, r_off.tilt0, r_on.tilt0);
+  EXPECT_LT(r_on.worst_after_acquisition, 1e-5);
+  EXPECT_LT(r_off.worst_after_acquisition, 1.0 * d + 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Attitude, AttitudeConstantRotation,
@@ -106,7 +147,7 @@ TEST(AttitudeBiasAtRest, ConvergesWithinThreeSigmaOfItsOwnSigma) {
   // large p is p(t) = r_b √q_b coth(√q_b t / r_b).
   const Eigen::Quaterniond level(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond tilted(Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()));
-  const Eigen::Vector3d bias(0.004, -0.006, 0.003);  // rad/s, within the 0.5 °/s prior σ
+  const Eigen::Vector3d bias(0.004, -0.006, 0.003);  // rad/s, 1-2 × the 0.2 °/s prior σ
   const double duration = 30.0;
   int inside = 0, total = 0;
   double worst_ratio = 0.0;

@@ -1,14 +1,18 @@
 // AttitudeFilter and AttitudeSmoother against second implementations written the long way
 // (attitude_reference.hpp for the filter; below for the smoother's S1-S4), fed the same inputs:
-// a simulated walk that starts with a rest (rest detection, ZUPT and rest-bias updates run),
-// with jittered stamps, a stretch of random drop-outs and one of consecutive drop-outs (the rate
-// and force interpolation run), missing accelerometer samples (propagation only), a long gap in
-// the middle of the walk (re-acquisition from a moving sample, then from a quasi-static one),
-// and the truth's quasi-static label as the qri evidence.
+// a simulated walk that starts with a rest (the acquisition ends early at rest; rest detection,
+// ZUPT and rest-bias updates run), with jittered stamps (correction intervals of 2 or 3 samples),
+// a stretch of random drop-outs and one of consecutive drop-outs (the rate and force
+// interpolation run), missing accelerometer samples (propagation only), a 0.5 s hole whose first
+// sample after it has no accelerometer (the acquisition restarts without a force: re-acquired
+// with the default max_gap_s 0.25, bridged with the 32-step cap where max_gap_s is 1), a long
+// gap in the middle of the walk that ends at a moving sample (an acquisition in motion), and the
+// truth's quasi-static label as the qri evidence (quasi-static samples preferred).
 //
-// The plugin's hot path (block-wise F P Fᵀ, P − K S Kᵀ with a symmetrised result, the closed-form
-// quaternion exponential, FromTwoVectors, the exact Butterworth discretisation) must agree with
-// them to rounding over a few thousand samples.
+// The plugin's hot path (ErrorCovariance's block-wise F P Fᵀ of the accumulated transition and
+// its closed-form process noise, P − K S Kᵀ with a symmetrised result, the closed-form steady
+// state, the series quaternion exponential, FromTwoVectors of a running correction, the exact
+// Butterworth discretisation) must agree with them to rounding over a few thousand samples.
 #include "attitude_reference.hpp"
 
 #include <gtest/gtest.h>
@@ -32,7 +36,7 @@ using attitude::AttitudeFilterParams;
 using attitude::AttitudeSmoother;
 using attitude::SampleUse;
 
-// 40 s at 100 Hz (≈ 3600 samples after the drops and the gap): 4 s of rest, then the walk.
+// 40 s at 100 Hz (≈ 3500 samples after the drops and the gaps): 4 s of rest, then the walk.
 std::vector<ImuSample> reference_log(std::uint64_t seed) {
   const Motion motion(walk_config(40.0), seed, 4.0);
   ImuOptions o;
@@ -45,9 +49,14 @@ std::vector<ImuSample> reference_log(std::uint64_t seed) {
   o.seed = seed;
   std::vector<ImuSample> v = simulate(motion, o);
   v = with_gap(v, 20.0, 20.12);  // ≈ 11 consecutive samples: a 12-step interpolation
-  v = with_gap(v, 23.0, 23.5);   // ≈ 49: bridged (below max_gap) with the 32-step cap
-  // A gap longer than max_gap that ends at a moving sample (dynamic phase, | ‖a‖ − g | > 1 m/s²):
-  // the tilt is re-acquired from it with the moving σ, then again at the next quasi-static one.
+  v = with_gap(v, 23.0, 23.5);   // ≈ 49: above max_gap 0.25 s; with max_gap 1 s the 32-step cap
+  for (ImuSample& s : v) {
+    if (s.t >= 23.5) {  // the first sample after the hole: no accelerometer
+      s.has_accel = false;
+      break;
+    }
+  }
+  // A gap longer than max_gap that ends at a moving sample (dynamic phase, | ‖a‖ − g | > 1 m/s²).
   double gap_end = 28.4;
   for (const ImuSample& s : v) {
     if (s.t > gap_end && !s.quasi_static && std::abs(s.accel.norm() - 9.81) > 1.0) {
@@ -80,8 +89,20 @@ std::vector<ReferenceCase> reference_cases() {
   AttitudeFilterParams fast;
   fast.tau_acc = 1.0;
   fast.rest_updates = false;
-  fast.bias_max = 0.005;  // below the true |b_y|: the clip is active
-  cases.push_back({"fast_no_rest_clipped", fast});
+  fast.bias_max = 0.005;         // below the true |b_y|: the clip is active
+  fast.tilt_sigma_max = 1.2e-4;  // about the steady-state tilt σ for τ = 1 s: the cap gates
+  fast.acquire = 1.0;
+  cases.push_back({"fast_no_rest_clipped_capped", fast});
+  AttitudeFilterParams every;
+  every.correction_interval = 0.0;  // one propagation and correction per sample
+  every.accel_delay = 0.0;
+  cases.push_back({"every_sample_no_delay", every});
+  AttitudeFilterParams bridged;
+  bridged.correction_interval = 0.1;  // ≈ 10 samples per interval
+  bridged.max_gap = 1.0;              // the 0.5 s hole bridged, with the 32-step cap
+  bridged.accel_delay = -0.004;
+  bridged.quasi_static_min = 0.2;
+  cases.push_back({"long_interval_bridged", bridged});
   return cases;
 }
 
@@ -93,8 +114,8 @@ TEST_P(AttitudeFilterReference, AgreesWithTheLongWayToRounding) {
   AttitudeFilter filter(p);
   ReferenceFilter reference(p);
   SampleClock clock(p.max_gap);
-  double worst_q = 0.0, worst_b = 0.0, worst_p = 0.0, worst_nis = 0.0;
-  int updated = 0, propagated = 0, reacquired = 0, rest = 0, interpolated = 0;
+  double worst_q = 0.0, worst_b = 0.0, worst_p = 0.0, worst_nis = 0.0, worst_v = 0.0;
+  int updated = 0, propagated = 0, reacquired = 0, rest = 0, interpolated = 0, corrected = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
     const ImuSample& s = data[k];
     ASSERT_TRUE(SampleClock::accepted(clock.tick(s.t)));
@@ -106,50 +127,83 @@ TEST_P(AttitudeFilterReference, AgreesWithTheLongWayToRounding) {
     ASSERT_EQ(static_cast<int>(use), static_cast<int>(ref_use)) << "k=" << k << " t=" << s.t;
     ASSERT_EQ(filter.initialized(), reference.initialized());
     ASSERT_EQ(filter.at_rest(), reference.at_rest()) << "t=" << s.t;
+    ASSERT_EQ(filter.corrected(), reference.corrected()) << "t=" << s.t;
     updated += use == SampleUse::kUpdated;
     propagated += use == SampleUse::kPropagated;
     reacquired += use == SampleUse::kReacquired;
     rest += filter.at_rest();
-    interpolated += nominal > 0.0 && dt > 1.5 * nominal;
+    corrected += filter.corrected() && use != SampleUse::kReacquired;
+    interpolated += nominal > 0.0 && dt > 1.5 * nominal && dt <= p.max_gap;
     if (!filter.initialized()) continue;
     worst_q = std::max(worst_q, angle_between(filter.orientation(), reference.orientation()));
     worst_b = std::max(worst_b, (filter.gyro_bias() - reference.gyro_bias()).cwiseAbs().maxCoeff());
     // Each covariance entry relative to its own scale √(P_ii P_jj).
-    const auto& pf = filter.covariance();
-    const auto& pr = reference.covariance();
+    const Mat7 pf = filter.covariance();
+    const Mat7& pr = reference.covariance();
     for (int i = 0; i < 7; ++i) {
       for (int j = 0; j < 7; ++j) {
         const double scale = std::sqrt(pr(i, i) * pr(j, j));
         if (scale == 0.0) {
-          ASSERT_EQ(pf(i, j), 0.0) << i << "," << j;
+          ASSERT_EQ(pf(i, j), 0.0) << i << "," << j << " t=" << s.t;
         } else {
           worst_p = std::max(worst_p, std::abs(pf(i, j) - pr(i, j)) / scale);
         }
       }
     }
-    if (use == SampleUse::kUpdated) {
-      worst_nis = std::max(
-          worst_nis, std::abs(filter.nis() - reference.nis()) / std::max(1.0, reference.nis()));
-      ASSERT_LT((filter.innovation() - reference.innovation()).norm(), 1e-9);
+    // The last correction's innovation (v̂ before it), S and NIS, held between corrections.
+    const double sv = std::sqrt(reference.innovation_covariance().trace());
+    if (sv > 0.0) {
+      worst_v = std::max(worst_v, (filter.innovation() - reference.innovation()).norm() / sv);
+      worst_v = std::max(worst_v, (filter.innovation_covariance() -
+                                   reference.innovation_covariance())
+                                          .cwiseAbs()
+                                          .maxCoeff() /
+                                      (sv * sv));
     }
+    worst_nis = std::max(worst_nis,
+                         std::abs(filter.nis() - reference.nis()) / std::max(1.0, reference.nis()));
   }
   std::printf(
-      "[%s] %zu samples: %d updated, %d propagated, %d reacquired, %d at rest, "
-      "%d interpolated; worst |Δq| %.2e rad, |Δb| %.2e rad/s, ΔP/scale %.2e, ΔNIS %.2e\n",
-      GetParam().name, data.size(), updated, propagated, reacquired, rest, interpolated, worst_q,
-      worst_b, worst_p, worst_nis);
+      "[%s] %zu samples: %d updated, %d propagated, %d reacquired, %d at rest, %d interpolated, "
+      "%d corrected (%d of several samples), tilt noise capped %d; acquisitions at rest %d, in "
+      "motion %d, from quasi-static samples %d, restarted without a force %d; worst |Δq| %.2e "
+      "rad, |Δb| %.2e rad/s, ΔP/scale %.2e, Δ(v̂, S)/scale %.2e, ΔNIS %.2e\n",
+      GetParam().name, data.size(), updated, propagated, reacquired, rest, interpolated, corrected,
+      reference.multi_sample_corrections, reference.capped_tilt_noise,
+      reference.acquisitions_at_rest, reference.acquisitions_in_motion,
+      reference.acquisitions_still_mean, reference.restarts_without_accel, worst_q, worst_b,
+      worst_p, worst_v, worst_nis);
   // Every path of update() ran.
   EXPECT_GT(updated, 3000);
   EXPECT_GT(propagated, 20);
-  EXPECT_GE(reacquired, 3);  // the start, the gap, the first quasi-static sample after it
+  EXPECT_GT(interpolated, 100);
+  EXPECT_EQ(corrected, reference.corrections);
+  EXPECT_GT(reference.multi_sample_corrections, p.correction_interval > 0.0 ? 1000 : -1);
+  if (p.correction_interval == 0.0) {
+    EXPECT_EQ(reference.multi_sample_corrections, 0);
+  }
+  EXPECT_GE(reference.acquisitions_in_motion, 1);  // after the 27 s gap (and the 23.5 s one)
   if (p.rest_updates) {
     EXPECT_GT(rest, 150);
   }
-  EXPECT_GT(interpolated, 100);
+  EXPECT_GE(reference.acquisitions_at_rest, 1);  // the start at rest (the detector still runs)
+  EXPECT_GE(reference.acquisitions_still_mean, 1);
+  if (p.max_gap < 0.5) {
+    EXPECT_EQ(reacquired, 2);  // the start and the 27 s gap; the 23.5 s one restarts without
+    EXPECT_EQ(reference.restarts_without_accel, 1);  // a force, and begins at its next sample
+  } else {
+    EXPECT_EQ(reacquired, 2);
+    EXPECT_EQ(reference.restarts_without_accel, 0);
+  }
+  if (std::string(GetParam().name).find("capped") != std::string::npos) {
+    EXPECT_GT(reference.capped_tilt_noise, 0);
+    EXPECT_LT(reference.capped_tilt_noise, reference.corrections);
+  }
   // The two differ only in the order of rounding: ~1e-13 measured, 1e-9 asserted.
   EXPECT_LT(worst_q, 1e-9);
   EXPECT_LT(worst_b, 1e-9);
   EXPECT_LT(worst_p, 1e-9);
+  EXPECT_LT(worst_v, 1e-9);
   EXPECT_LT(worst_nis, 1e-9);
 }
 
@@ -272,9 +326,15 @@ std::vector<ReferenceEstimate> reference_smooth(const std::vector<AttitudeSmooth
       begin = end;
       continue;
     }
-    Eigen::Vector3d held = qg[first - begin] * s[first].accel;
+    // Each force rotated back to the gyro's instant with (I − d·[ω − b̂_s]×), as in the filter.
+    auto force_at = [&](std::size_t k) -> Eigen::Vector3d {
+      const Eigen::Matrix3d undelay =
+          Eigen::Matrix3d::Identity() - p.accel_delay * skew(s[k].gyro - out[k].bias);
+      return qg[k - begin] * (undelay * s[k].accel);
+    };
+    Eigen::Vector3d held = force_at(first);
     for (std::size_t k = begin; k < end; ++k) {
-      if (s[k].has_accel) held = qg[k - begin] * s[k].accel;
+      if (s[k].has_accel) held = force_at(k);
       force[k - begin] = held;
     }
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();

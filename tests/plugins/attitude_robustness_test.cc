@@ -98,24 +98,30 @@ struct DirectRun {
   int rejected = 0, propagated = 0, recoveries = 0;
 };
 
-// Every raw value goes to the filter (no NaN screening as the node does): dt from the stamps,
-// the time of a rejected sample carried to the next one.
+// Every raw value goes to the filter (no NaN screening as the node does): dt from the stamps
+// as the node takes it (the time of a rejected sample carried to the next one; a run of rows
+// skipped for their stamps spanning more than max_gap makes the next dt a long gap).
 DirectRun run_direct(const std::vector<ImuSample>& data, const std::vector<double>& stamps = {},
                      const AttitudeFilterParams& p = {}) {
   AttitudeFilter f(p);
   SampleClock clock(p.max_gap);
   double pending = 0.0;
+  int skipped_run = 0;
   DirectRun r;
   for (std::size_t k = 0; k < data.size(); ++k) {
     const ImuSample& s = data[k];
     const double t = stamps.empty() ? s.t : stamps[k];
     if (SampleClock::accepted(clock.tick(t))) {
-      const double dt = clock.dt() + pending;
+      double dt = clock.dt() + pending;
+      if (skipped_run * clock.median_dt() > p.max_gap) dt = std::max(dt, 2.0 * p.max_gap);
+      skipped_run = 0;
       const SampleUse use =
           f.update(s.gyro, s.has_accel ? &s.accel : nullptr, dt, false, clock.median_dt());
       pending = use == SampleUse::kRejected && f.initialized() ? dt : 0.0;
       r.rejected += use == SampleUse::kRejected;
       r.propagated += use == SampleUse::kPropagated;
+    } else {
+      ++skipped_run;
     }
     if (!f.initialized()) continue;
     const auto& pm = f.covariance();
@@ -140,7 +146,10 @@ DirectRun run_direct(const std::vector<ImuSample>& data, const std::vector<doubl
 void expect_healthy(const DirectRun& r) {
   ASSERT_FALSE(r.error.t.empty());
   EXPECT_TRUE(r.all_finite);
-  EXPECT_LT(r.worst_asymmetry, 1e-12);    // symmetrised after every update
+  // One copy of each block, the diagonal blocks symmetrised after every operation: the full
+  // matrix is symmetric exactly (the earlier dense P was off by ~1e-16 after propagation-only
+  // steps).
+  EXPECT_EQ(r.worst_asymmetry, 0.0);
   EXPECT_GT(r.worst_eigenvalue, -1e-12);  // PSD to rounding
   EXPECT_EQ(r.recoveries, 0);             // bad input is rejected before it reaches the state
 }
@@ -231,11 +240,6 @@ double report(const char* name, const ErrorTrace& dev, const ErrorTrace& truth, 
 
 // The bound of the issue: back under 1° within 5 s of the end of the event.
 constexpr double kRecovery = 5.0;
-// What 0.5 s of lost rotation mid-walk needs with the defaults: the missed tilt (4-9°) first
-// decays at the loop's pace, then overshoots by about a fifth of it (part of it went into the
-// bias estimate, ε̇ = −R δb, and comes back) before it settles: under 1° for good after
-// 10.4-15.2 s measured (3 seeds × 3 instants; 14.2 s for the case below). Asserted: 18 s.
-constexpr double kBridgedHoleRecovery = 18.0;
 
 class AttitudeRobustness : public ::testing::Test {
  protected:
@@ -275,16 +279,15 @@ TEST_F(AttitudeRobustness, NanBursts) {
   EXPECT_EQ(d.rejected, c.both);          // the gyro NaN samples
   EXPECT_EQ(d.propagated, c.accel_only);  // the accel NaN samples: the gyro alone
   EXPECT_LT(rec_accel, kRecovery);
-  // Without the gyro for 0.5 s the rate is interpolated across the hole (max_gap_s = 1 s
-  // bridges it): mid-walk that misses up to 9° of tilt, which the tilt covariance does not
-  // reflect, so the correction runs at the steady-state loop's pace (τ = 4 s). See the bound
-  // asserted below (measured), DISABLED_NanBurstRecoversWithinFiveSecondsWithDefaults (the
-  // issue's 5 s, which fails) and NanBurstIsReacquiredWithAShortMaxGap (which meets it).
-  EXPECT_LT(rec_both, kBridgedHoleRecovery);
+  // Without the gyro for 0.5 s (above max_gap_s 0.25) the tilt is re-acquired: the mean force
+  // in the gyro frame over acquire_s, then the filter from its steady state with the velocity
+  // unknown. (With max_gap_s 1 the hole was bridged by interpolation, which missed up to 9° of
+  // tilt mid-walk and took 10-15 s to get back under 1°.)
+  EXPECT_LT(rec_both, kRecovery);
 
   const GraphRun g = run_graph(tmp_, csv_source_yaml(), write_log(tmp_, c.data), c.data);
   const ErrorTrace gdev = deviation(g.error, g.q, clean);
-  report("NaN gyro+accel 0.5 s, graph", gdev, g.error, 15.0, 15.5);
+  const double grec_both = report("NaN gyro+accel 0.5 s, graph", gdev, g.error, 15.0, 15.5);
   EXPECT_EQ(g.rows, c.data.size());
   EXPECT_TRUE(g.all_finite);
   EXPECT_GT(g.worst_tilt_eigenvalue, -1e-12);
@@ -292,36 +295,10 @@ TEST_F(AttitudeRobustness, NanBursts) {
   // (a row without gyro is skipped before its accelerometer is looked at)
   EXPECT_EQ(test_support::report_count(g.summary, "att", "accel missing or non-finite"),
             c.accel_only);
-  EXPECT_LT(recovery_time(gdev, 45.5), kRecovery);
-  EXPECT_LT(recovery_time(gdev, 15.5), kBridgedHoleRecovery);
-}
-
-TEST_F(AttitudeRobustness, NanBurstIsReacquiredWithAShortMaxGap) {
-  // max_gap_s 0.25: the 0.5 s hole re-acquires the tilt (from the first sample after it, and
-  // again from the first quasi-static one if that was moving) instead of bridging it.
-  const NanCase c = nan_bursts();
-  AttitudeFilterParams p;
-  p.max_gap = 0.25;
-  const DirectRun clean = run_direct(c.clean, {}, p);
-  const GraphRun g =
-      run_graph(tmp_, csv_source_yaml(), write_log(tmp_, c.data), c.data, "max_gap_s: 0.25");
-  const ErrorTrace dev = deviation(g.error, g.q, clean);
-  const double rec =
-      report("NaN gyro+accel 0.5 s, graph, max_gap_s 0.25", dev, g.error, 15.0, 15.5);
-  EXPECT_EQ(g.rows, c.data.size());
-  EXPECT_TRUE(g.all_finite);
-  EXPECT_GT(g.worst_tilt_eigenvalue, -1e-12);
-  EXPECT_GE(test_support::report_count(g.summary, "att", "tilt (re-)acquisitions"), 2);
+  EXPECT_EQ(test_support::report_count(g.summary, "att", "tilt (re-)acquisitions"), 2);
   EXPECT_EQ(test_support::report_count(g.summary, "att", "long stamp gaps"), 1);
-  EXPECT_LT(rec, kRecovery);
-}
-
-// The issue's bound with the default max_gap_s (1 s): fails (see NanBursts for the measured
-// time). Enable when a bridged hole of that length no longer leaves the tilt covariance as it was.
-TEST_F(AttitudeRobustness, DISABLED_NanBurstRecoversWithinFiveSecondsWithDefaults) {
-  const NanCase c = nan_bursts();
-  const DirectRun d = run_direct(c.data);
-  EXPECT_LT(recovery_time(deviation(d.error, d.q, run_direct(c.clean)), 15.5), kRecovery);
+  EXPECT_LT(recovery_time(gdev, 45.5), kRecovery);
+  EXPECT_LT(grec_both, kRecovery);
 }
 
 TEST_F(AttitudeRobustness, SaturatedAccelerometerDuringHeelStrikes) {
@@ -439,7 +416,8 @@ StampCase bad_stamps(const std::vector<ImuSample>& data) {
 }
 
 // The recovery bounds of the stamp cases, for every way of running them.
-void expect_stamp_recovery(const ErrorTrace& dev, const ErrorTrace& truth, const char* how) {
+void expect_stamp_recovery(const ErrorTrace& dev, const ErrorTrace& truth, const char* how,
+                           double jump_bound = kRecovery) {
   auto near = [](const ErrorTrace& e, double from, double to) {
     ErrorTrace w;
     for (std::size_t k = 0; k < e.t.size(); ++k) {
@@ -461,10 +439,9 @@ void expect_stamp_recovery(const ErrorTrace& dev, const ErrorTrace& truth, const
   EXPECT_LT(rec_repeat, kRecovery);
   EXPECT_LT(rec_glitch, kRecovery);
   // The clock set back: the ≈ 0.5 s of samples behind the stamps are skipped and their rotation
-  // is lost, while the next accepted stamp comes a regular dt after the last one (the clock
-  // restarted 0.5 s back), so nothing tells the filter: neither a gap nor a rejection. The tilt
-  // it misses decays at the steady-state loop's pace, as for a bridged hole.
-  EXPECT_LT(rec_jump, kBridgedHoleRecovery);
+  // is lost, while the next accepted stamp comes a regular dt after the last one. The node
+  // counts the skipped run: longer than max_gap_s, it re-acquires as after a gap.
+  EXPECT_LT(rec_jump, jump_bound);
 }
 
 TEST_F(AttitudeRobustness, RepeatedAndBackwardStampsThroughTheNode) {
@@ -498,15 +475,6 @@ TEST_F(AttitudeRobustness, RepeatedAndBackwardStampsThroughTheNode) {
   for (std::size_t i = 0; i < g.error.t.size(); ++i) {
     ASSERT_NEAR(g.error.error[i], d.error.error[i], 1e-12) << "t=" << g.error.t[i];
   }
-}
-
-// The issue's bound for the clock set back: fails (14 s measured, see above). The node skips
-// and counts the rows but does not tell the filter that their rotation is lost; enable when it
-// does (for instance by treating the first sample after skipped rows as after a gap).
-TEST_F(AttitudeRobustness, DISABLED_ClockSetBackRecoversWithinFiveSeconds) {
-  const std::vector<ImuSample> data = walk(60.0, false);
-  const DirectRun d = run_direct(data, bad_stamps(data).stamps);
-  EXPECT_LT(recovery_time(deviation(d.error, d.q, run_direct(data)), 38.5), kRecovery);
 }
 
 TEST_F(AttitudeRobustness, RepeatedAndBackwardStampsThroughCsvSource) {

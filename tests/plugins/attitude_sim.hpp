@@ -141,18 +141,25 @@ inline std::vector<ImuSample> with_gap(std::vector<ImuSample> v, double from, do
 }
 
 /// What AttitudeFilterNode does with one sample: dt from a SampleClock on the stamps, the time of
-/// rejected samples carried to the next one, the running median dt as the nominal period.
+/// rejected samples carried to the next one, the running median dt as the nominal period, and a
+/// run of rows skipped for their stamps that spans more than max_gap (rows × median dt) turned
+/// into a long gap (dt ≥ 2·max_gap: the filter re-acquires).
 class NodeLikeDriver {
  public:
   explicit NodeLikeDriver(const attitude::AttitudeFilterParams& p = {})
-      : filter(p), clock_(p.max_gap) {}
+      : filter(p), clock_(p.max_gap), max_gap_(p.max_gap) {}
   /// False when the stamp was skipped (repeated, backward, not finite) or the gyro was missing.
   bool feed(double t, const Eigen::Vector3d& gyro, const Eigen::Vector3d* accel,
             bool quasi_static = false) {
     if (!gyro.allFinite()) return false;
-    if (!SampleClock::accepted(clock_.tick(t))) return false;
+    if (!SampleClock::accepted(clock_.tick(t))) {
+      ++skipped_run_;
+      return false;
+    }
     const Eigen::Vector3d* a = accel != nullptr && accel->allFinite() ? accel : nullptr;
-    const double dt = clock_.dt() + pending_;
+    double dt = clock_.dt() + pending_;
+    if (skipped_run_ * clock_.median_dt() > max_gap_) dt = std::max(dt, 2.0 * max_gap_);
+    skipped_run_ = 0;
     last_use = filter.update(gyro, a, dt, quasi_static, clock_.median_dt());
     pending_ = last_use == attitude::SampleUse::kRejected && filter.initialized() ? dt : 0.0;
     return true;
@@ -166,7 +173,9 @@ class NodeLikeDriver {
 
  private:
   SampleClock clock_;
+  double max_gap_ = 0.0;
   double pending_ = 0.0;
+  int skipped_run_ = 0;  // rows skipped for their stamps since the last accepted one
 };
 
 /// RMS of the inclination error over the samples with t ≥ from, rad.
