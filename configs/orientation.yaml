@@ -6,7 +6,8 @@
 #
 # Input: a CSV (or .csv.gz) whose header has t (s), gx gy gz (rad/s), ax ay az (m/s², specific
 # force, +g up at rest); other columns are ignored. Output: one row per input row, with the
-# orientation sensor→ENU in quaternion.w .. quaternion.z, the ZYX Euler angles and the bias.
+# orientation sensor→ENU in quaternion.w .. quaternion.z and the gyro bias (add the `euler`
+# output for ZYX angles; it costs a third of the run time in formatting).
 #   fusegraph run configs/orientation.yaml --set imu.path=LOG.csv --set out.path=EST.csv
 # Paths given with --set are relative to the current directory; the ones below to this file.
 # The default input is made by scripts/demo (fusegraph simulate configs/scenarios/example_walk.yaml).
@@ -24,7 +25,7 @@ nodes:
     type: csv_sink
     params:
       path: ../out/orientation.csv
-      inputs: [quaternion, euler, gyro_bias]
+      inputs: [quaternion, gyro_bias]
 connections:
   - imu.accel -> monitor.accel
   - imu.gyro -> monitor.gyro
@@ -32,5 +33,4 @@ connections:
   - imu.accel -> attitude.accel
   - monitor.qri -> attitude.qri
   - attitude.quaternion -> out.quaternion
-  - attitude.euler -> out.euler
   - attitude.gyro_bias -> out.gyro_bias

@@ -21,7 +21,7 @@ nodes:
     type: csv_sink
     params:
       path: ../out/orientation_offline.csv
-      inputs: [quaternion, euler, gyro_bias]
+      inputs: [quaternion, gyro_bias]
 connections:
   - imu.accel -> monitor.accel
   - imu.gyro -> monitor.gyro
@@ -29,5 +29,4 @@ connections:
   - imu.accel -> attitude.accel
   - monitor.qri -> attitude.qri
   - attitude.quaternion -> out.quaternion
-  - attitude.euler -> out.euler
   - attitude.gyro_bias -> out.gyro_bias
