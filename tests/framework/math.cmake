@@ -9,3 +9,6 @@ if(FUSEGRAPH_CERES_JET_INCLUDE)
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_extended_kalman_filter.cc)
   target_include_directories(test_extended_kalman_filter SYSTEM PRIVATE ${FUSEGRAPH_CERES_JET_INCLUDE})
 endif()
+# SampleClock (framework/include/fusegraph/math/sample_clock.hpp): dt, median dt, gaps (DESIGN
+# "Time and scheduling").
+fusegraph_add_test(sample_clock_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sample_clock_test.cc)
