@@ -1,7 +1,8 @@
 // ns per sample of the hybrid-filter blocks (ALGORITHM §5) and of the seed's hybrid pipeline
 // through the graph, one core, data in memory (DESIGN "Performance": pipeline ≤ 300 ns with the
 // default adaptive-window cap, ≤ 100 ns without it). Also FOAW O(N) vs the O(N²) pseudo-code.
-// Graph variants: 0 source only, 1 seed pipeline (monitor + window N = 100 + hybrid), 2 without
+// Graph variants: 0 source only, 1 seed pipeline (monitor + window N = 100 (0.5 s at the 200 Hz
+// stamps of the replay) + hybrid), 2 without
 // the window, 3 standard KF (1–3 end in a node reading the quaternion, or the Euler angles when
 // euler:1), 4/5/6 gravity_monitor / adaptive_window / imu_model alone.
 // Data: the synthetic gait of tests/plugins/hybrid_sim.hpp (quasi-static 40 % of each cycle).
@@ -70,7 +71,7 @@ void BM_GravityMonitor(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state) {
     const auto& d = gait()[k++ % gait().size()];
-    benchmark::DoNotOptimize(f1.step(d.accel, &d.gyro).qri);
+    benchmark::DoNotOptimize(f1.step(d.accel, &d.gyro, 0.005, 0.005).qri);
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -117,13 +118,14 @@ void BM_HybridEstimator(benchmark::State& state) {
   // Precompute the QRI so that only the estimator is timed.
   std::vector<std::pair<bool, bool>> switches;
   for (const auto& d : gait()) {
-    const auto& m = f1.step(d.accel, &d.gyro);
+    const auto& m = f1.step(d.accel, &d.gyro, 0.005, 0.005);
     switches.emplace_back(m.qri, m.gamma_f);
   }
   std::size_t k = 0;
   hybrid::HybridInput in;
   for (auto _ : state) {
-    const std::size_t i = k++ % gait().size();
+    const std::size_t i = k % gait().size();
+    in.stamp = 0.005 * static_cast<double>(k++);  // stamps keep increasing across replays
     in.gyro = gait()[i].gyro;
     in.accel = gait()[i].accel;
     in.qri = switches[i].first;
@@ -144,7 +146,7 @@ void BM_AngleFilter(benchmark::State& state) {
     const auto& d = gait()[k++ % gait().size()];
     const rotation::RollPitchTrig<double>& trig = f3.trig();
     f3.predict(d.gyro, rotation::euler_rate_matrix<double>(trig, f3.inv_cos_pitch()),
-               Eigen::Matrix2d::Zero());
+               Eigen::Matrix2d::Zero(), 0.005, 0.005 * 0.005);
     if (mode == 2 || (mode == 1 && d.quasi_static)) {
       f3.update(d.accel, rotation::tilt_jacobian<double>(trig, f3.inv_cos_pitch(), 9.81));
     } else {
@@ -188,7 +190,7 @@ std::string pipeline(int variant) {
     case 1:    // the seed's hybrid pipeline: gravity monitor, adaptive window (N = 100), hybrid
     case 2: {  // without the adaptive window
       test_support::HybridPipelineYaml p;
-      p.window_params = "N: 100";
+      p.window_params = "window_s: 0.5";  // N = 100 at the 200 Hz of the replay
       p.hybrid_params = "internal_window: false";
       p.with_window = variant == 1;
       y += p.nodes() + kSinkYaml + "connections:\n" + p.connections() +
@@ -200,7 +202,7 @@ std::string pipeline(int variant) {
            "  - imu.gyro -> monitor.gyro\n";
       break;
     case 5:
-      y += "  window: {type: adaptive_window, params: {N: 100}}\nconnections:\n"
+      y += "  window: {type: adaptive_window, params: {window_s: 0.5}}\nconnections:\n"
            "  - imu.accel -> window.accel\n";
       break;
     case 6:

@@ -5,7 +5,8 @@
 # (§13.5: the seed's forgetting hurt on every real trial). Needs a log that starts at rest.
 # On the 15 BROAD trials (6D, mean inclination RMSE, one parameter set, rate 285.714 Hz):
 # this config 3.3°, configs/hybrid.yaml 10.6°, configs/standard_kf.yaml 8.9° (see the report
-# of issue 3). Set `rate` of monitor, window and hybrid to your sample rate.
+# of issue 3). No sample rate to set: every node takes its time from the stamps (jitter, drops
+# and gaps included; window_s is the FOAW window cap as a duration).
 nodes:
   imu:
     type: csv_source
@@ -16,12 +17,12 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   monitor:
     type: gravity_monitor
-    params: {rate: 200, init_from_rest_s: 1.0, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+    params: {init_from_rest_s: 1.0, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
              gyro_gate: 1.5, vector_test: true}
   hybrid:
     type: hybrid_filter
-    params: {rate: 200, init_from_rest_s: 1.0, propagation: exact, drift_state: body_bias,
-             forgetting: none, N: 100, fit: best}
+    params: {init_from_rest_s: 1.0, propagation: exact, drift_state: body_bias,
+             forgetting: none, window_s: 0.5, fit: best}
   out:
     type: csv_sink
     params:

@@ -12,7 +12,7 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   kf:
     type: hybrid_filter
-    params: {mode: standard, rate: 200, sigma_accel: 0.0147, sigma_gyro: 0.00175,
+    params: {mode: standard, sigma_accel: 0.0147, sigma_gyro: 0.00175,
              propagation: exact}
   out:
     type: csv_sink

@@ -1,5 +1,6 @@
-# BROAD (../shared/data/broad, 285.714 Hz, scripts/experiments): configs/hybrid_robust.yaml at BROAD's rate (rest
-# initialisation, exact propagation, gyro gate + vector test, body-bias F2, no forgetting).
+# BROAD (../shared/data/broad, 285.714 Hz, scripts/experiments): configs/hybrid_robust.yaml on BROAD (rest
+# initialisation, exact propagation, gyro gate + vector test, body-bias F2, no forgetting); time from the
+# stamps. window_s: 0.35 is the 100-sample FOAW window these trials always had.
 nodes:
   imu:
     type: csv_source
@@ -10,12 +11,12 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   monitor:
     type: gravity_monitor
-    params: {rate: 285.714, init_from_rest_s: 1.0, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+    params: {init_from_rest_s: 1.0, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
              gyro_gate: 1.5, vector_test: true}
   hybrid:
     type: hybrid_filter
-    params: {rate: 285.714, init_from_rest_s: 1.0, propagation: exact, drift_state: body_bias,
-             forgetting: none, N: 100, fit: best}
+    params: {init_from_rest_s: 1.0, propagation: exact, drift_state: body_bias,
+             forgetting: none, window_s: 0.35, fit: best}
   out:
     type: csv_sink
     params:

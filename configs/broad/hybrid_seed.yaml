@@ -1,5 +1,6 @@
 # BROAD (../shared/data/broad, 285.714 Hz, scripts/experiments): configs/hybrid.yaml (the seed-faithful hybrid
-# filter, §5.7 datasheet noise, Euler-rate F2, seed forgetting) at BROAD's rate; only the rate changed.
+# filter, §5.7 datasheet noise, Euler-rate F2, seed forgetting) on BROAD; time from the stamps. The FOAW
+# window is the 100 samples (0.35 s) it always had on these trials, n_min 25 samples (0.0875 s).
 nodes:
   imu:
     type: csv_source
@@ -12,14 +13,14 @@ nodes:
     params: {}
   monitor:
     type: gravity_monitor
-    params: {rate: 285.714, sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+    params: {sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
              gyro_gate: 1.5}
   window:
     type: adaptive_window
-    params: {rate: 285.714, fit: best, d: 0.0075, N: 100, n_min: 25, omega_max: 1.0}
+    params: {fit: best, d: 0.0075, window_s: 0.35, min_window_s: 0.0875, omega_max: 1.0}
   hybrid:
     type: hybrid_filter
-    params: {rate: 285.714, sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
+    params: {sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
              propagation: exact, drift_state: euler_rate, forgetting: seed, sigma_f: 0.05}
   out:
     type: csv_sink

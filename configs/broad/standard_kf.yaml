@@ -1,4 +1,4 @@
-# BROAD (../shared/data/broad, 285.714 Hz, scripts/experiments): configs/standard_kf.yaml at BROAD's rate; noise
+# BROAD (../shared/data/broad, 285.714 Hz, scripts/experiments): configs/standard_kf.yaml on BROAD (time from the stamps); noise
 # levels and initial tilt from the first second at rest of each trial (init_from_rest_s, ALGORITHM §13.1).
 # One parameter set for all 15 trials.
 nodes:
@@ -11,7 +11,7 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   kf:
     type: hybrid_filter
-    params: {mode: standard, rate: 285.714, init_from_rest_s: 1.0,
+    params: {mode: standard, init_from_rest_s: 1.0,
              propagation: exact}
   out:
     type: csv_sink

@@ -10,7 +10,7 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   kf:
     type: hybrid_filter
-    params: {mode: standard, rate: 200, sigma_accel: 0.0147, sigma_gyro: 10.0, propagation: exact}
+    params: {mode: standard, sigma_accel: 0.0147, sigma_gyro: 10.0, propagation: exact}
   out:
     type: csv_sink
     params:

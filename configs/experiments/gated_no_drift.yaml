@@ -11,11 +11,11 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   monitor:
     type: gravity_monitor
-    params: {rate: 200, sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+    params: {sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
              gyro_gate: 1.5}
   hybrid:
     type: hybrid_filter
-    params: {rate: 200, sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
+    params: {sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
              propagation: exact, drift_state: euler_rate, forgetting: seed, sigma_f: 0.05,
              internal_window: false}
   out:

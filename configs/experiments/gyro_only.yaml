@@ -10,7 +10,7 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   kf:
     type: hybrid_filter
-    params: {mode: standard, rate: 200, sigma_accel: 1.0e4, sigma_gyro: 0.00175, propagation: exact}
+    params: {mode: standard, sigma_accel: 1.0e4, sigma_gyro: 0.00175, propagation: exact}
   out:
     type: csv_sink
     params:

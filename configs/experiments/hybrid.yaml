@@ -9,14 +9,14 @@ nodes:
         accel: {type: vector3, columns: [ax, ay, az]}
   monitor:
     type: gravity_monitor
-    params: {rate: 200, sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
+    params: {sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
              gyro_gate: 1.5}
   window:
     type: adaptive_window
-    params: {rate: 200, fit: best, d: 0.0075, N: 100, n_min: 25, omega_max: 1.0}
+    params: {fit: best, d: 0.0075, window_s: 0.5, min_window_s: 0.125, omega_max: 1.0}
   hybrid:
     type: hybrid_filter
-    params: {rate: 200, sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
+    params: {sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,
              propagation: exact, drift_state: euler_rate, forgetting: seed, sigma_f: 0.05}
   out:
     type: csv_sink

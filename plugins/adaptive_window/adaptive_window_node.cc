@@ -1,6 +1,7 @@
 // Node `adaptive_window` (see adaptive_window_node.hpp), ALGORITHM §4.2.
 #include "adaptive_window_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -14,25 +15,26 @@ void AdaptiveWindowNode::configure(const Params& p, Ports& ports) {
   from_accel_ =
       p.text("input", "accel", "accel: tilt from a vector3 specific force; tilt: vector<2>",
              {"accel", "tilt"}) == "accel";
-  const double rate = p.number("rate", 200.0, "sample rate f_s", Check::positive(), "Hz");
-  options_.period = 1.0 / rate;
   options_.fit =
       p.text("fit", "best", "end (end-fit) or best (least-squares slope)", {"end", "best"}) == "end"
           ? FoawFit::kEnd
           : FoawFit::kBest;
   options_.band = Eigen::Vector2d::Constant(p.number(
       "d", 7.5e-3, "uncertainty band d ≈ 5σ_θ (ALGORITHM §4.2)", Check::positive(), "rad"));
-  options_.max_window = static_cast<int>(p.integer("N", 100, "window cap N (0.5 s at 200 Hz, §5.7)",
-                                                   Check::range(1, 100000), "samples"));
-  n_min_ = static_cast<int>(p.integer("n_min", options_.max_window / 4,
-                                      "γ_aew needs n ≥ n_min (default N/4)", Check::at_least(1),
-                                      "samples"));
+  window_s_ = p.number("window_s", 0.5,
+                       "window cap N as a duration (§5.7: 0.5 s); N = window_s / median dt samples",
+                       Check::range(1e-6, 1000.0), "s");
+  min_window_s_ = p.number("min_window_s", window_s_ / 4,
+                           "γ_aew needs n ≥ n_min = min_window_s / median dt samples (default "
+                           "window_s / 4)",
+                           Check::positive(), "s");
   omega_max_ = p.number("omega_max", 1.0, "γ_aew needs |θ̇_aw| ≤ ω_max", Check::positive(), "rad/s");
-  init_rest_ = static_cast<int>(std::lround(
+  init_rest_s_ =
       p.number("init_from_rest_s", 0.0,
                "set d = 5σ_θ per axis from the tilt noise of this much start-up rest (0 = off)",
-               Check::nonnegative(), "s") *
-      rate));
+               Check::nonnegative(), "s");
+  max_gap_s_ = p.number("max_gap_s", 0.5, "a longer gap between stamps clears the buffer",
+                        Check::positive(), "s");
   if (from_accel_) {
     ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
   } else {
@@ -45,14 +47,22 @@ void AdaptiveWindowNode::configure(const Params& p, Ports& ports) {
 }
 
 void AdaptiveWindowNode::start() {
-  ring_.resize(options_.max_window + 1);
+  // Sized for windows up to 1 kHz; a faster recording grows the buffer once (see step()).
+  const int capacity = std::max(2, static_cast<int>(std::ceil(window_s_ * 1000.0)) + 1);
+  ring_.resize(capacity);
+  stamps_.resize(capacity);
+  clock_.configure(max_gap_s_);
+  options_.max_window = 1;
+  options_.period = 0.0;
+  median_dt_ = 0.0;
   rest_.clear();
+  rest_start_ = 0.0;
+  rest_done_ = init_rest_s_ <= 0.0;
   last_.setZero();
   samples_ = valid_ = missing_ = 0;
 }
 
 void AdaptiveWindowNode::step(const Tick& tick) {
-  ++samples_;
   Eigen::Vector2d tilt = Eigen::Vector2d::Zero();
   bool ok = false;
   double stamp = tick.time;
@@ -68,25 +78,50 @@ void AdaptiveWindowNode::step(const Tick& tick) {
     ok = tilt.allFinite();
     stamp = tilt_in_.stamp();
   }
+  const SampleClock::Step s = clock_.tick(stamp);
+  if (!SampleClock::accepted(s)) return;  // counted by the clock; outputs as they were
+  ++samples_;
+  if (clock_.median_dt() != median_dt_) {  // N follows the median dt
+    median_dt_ = clock_.median_dt();
+    options_.period = median_dt_;
+    options_.max_window = clock_.samples_for(window_s_);
+    if (options_.max_window + 1 > ring_.capacity()) {  // faster than 1 kHz: grow once
+      ring_.resize(options_.max_window + 1);
+      stamps_.resize(options_.max_window + 1);
+    }
+  }
   if (!ok) ++missing_;
-  if (ok && rest_.count() < init_rest_) {
+  if (ok && !rest_done_) {
+    if (rest_.count() == 0) rest_start_ = clock_.stamp();
     rest_.add(tilt);
-    if (rest_.count() == init_rest_) options_.band = 5.0 * rest_.variance().cwiseSqrt();
+    // The rest covers init_from_rest_s to half a sample (lround(init_from_rest_s / T̄) samples).
+    if (median_dt_ > 0.0 &&
+        clock_.stamp() - rest_start_ + median_dt_ >= init_rest_s_ - 0.5 * median_dt_) {
+      options_.band = 5.0 * rest_.variance().cwiseSqrt();
+      rest_done_ = true;
+    }
   }
   const bool qri = ok && (!qri_in_.connected() || qri_in_.on());
-  if (!qri) {
-    ring_.clear();  // ALGORITHM §4.2 buffer rule
-  } else {
+  if (!qri || s == SampleClock::Step::kLongGap) {
+    ring_.clear();  // ALGORITHM §4.2 buffer rule; a long gap ends the window too
+    stamps_.clear();
+  }
+  if (qri) {
     if (ring_.size() > 0) {
       const double step = tilt(0) - last_(0);  // wrap_angle is the identity below π
       tilt(0) = last_(0) + (std::abs(step) < std::numbers::pi ? step : rotation::wrap_angle(step));
     }
     last_ = tilt;
     ring_.push(tilt);
+    stamps_.push(clock_.stamp(), uniform_spacing(clock_.dt(), median_dt_));
   }
-  const FoawEstimate<2> est = foaw_estimate(ring_, options_);
+  // N and n_min as durations (half a sample of slack: on a regular log the samples_for() counts);
+  // with dropped samples a window of n samples spans more time (§4.2 γ_aew).
+  const FoawEstimate<2> est = foaw_estimate(ring_, stamps_, options_, window_s_ + 0.5 * median_dt_);
   const bool gamma =
-      est.window >= n_min_ && est.slope.cwiseAbs().maxCoeff() <= omega_max_;  // §4.2 γ_aew
+      est.window >= 1 &&
+      window_span(stamps_, est.window, median_dt_) >= min_window_s_ - 0.5 * median_dt_ &&
+      est.slope.cwiseAbs().maxCoeff() <= omega_max_;
   valid_ += gamma;
   rate_out_.set(est.slope, stamp);
   window_out_.set(static_cast<double>(est.window), stamp);
@@ -95,6 +130,7 @@ void AdaptiveWindowNode::step(const Tick& tick) {
 
 void AdaptiveWindowNode::report(Report& r) const {
   r.count("samples", samples_);
+  clock_.report(r);
   r.count("valid windows (γ_aew = 1)", valid_);
   if (missing_ > 0) r.count("input missing or non-finite", missing_, "buffer cleared");
 }

@@ -9,11 +9,19 @@
 //           gamma_aew  flag       n ≥ n_min and ‖θ̇_aw‖∞ ≤ ω_max
 // A missing or non-finite input sample counts as QRI = 0 (buffer cleared) and is counted.
 // Roll is unwrapped across ±π inside the buffer. Parameters: see README.md.
+// Time: from the input port's stamps (fusegraph::SampleClock). The window cap is window_s: at
+// most N = window_s / T̄ samples (T̄ the running median dt) spanning at most window_s; γ_aew needs
+// a window spanning min_window_s; the fits run over the true stamps when the window's spacing is
+// irregular (fusegraph/math/foaw_stamped.hpp).
+// Repeated, backward or non-finite stamps are skipped (outputs unchanged) and counted; a gap
+// above max_gap_s clears the buffer.
 #pragma once
 
 #include <cstdint>
 
 #include "fusegraph/foaw.hpp"
+#include "fusegraph/math/foaw_stamped.hpp"
+#include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
 #include "fusegraph/rest_statistics.hpp"
 
@@ -31,9 +39,14 @@ class AdaptiveWindowNode final : public Node {
   bool from_accel_ = true;
   FoawOptions<2> options_;
   FoawRing<2> ring_;
-  int n_min_ = 25;
+  StampRing stamps_;
+  double window_s_ = 0.5, min_window_s_ = 0.125;  // s
+  double median_dt_ = 0.0;                        // T̄ that options_.max_window was computed for
   double omega_max_ = 1.0;
-  int init_rest_ = 0;
+  double init_rest_s_ = 0.0, max_gap_s_ = 0.5;  // s
+  SampleClock clock_;
+  double rest_start_ = 0.0;
+  bool rest_done_ = false;
   RestStatistics<2> rest_;
   Eigen::Vector2d last_ = Eigen::Vector2d::Zero();
   std::int64_t samples_ = 0, valid_ = 0, missing_ = 0;

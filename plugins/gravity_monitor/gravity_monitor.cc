@@ -12,9 +12,9 @@ void GravityMonitor::reset() {
   g_hat_ = config_.gravity;
   p_g_ = config_.p0;
   out_.g_hat = g_hat_;
-  run_ = 0;
-  off_run_ = 0;
-  since_accept_ = 0;
+  run_ = 0.0;
+  off_run_ = 0.0;
+  since_accept_ = 0.0;
   reacquired_ = false;
   qri_prev_ = false;
   u_hat_ = Eigen::Vector3d::UnitZ();
@@ -35,9 +35,9 @@ void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm, doub
 
 // Vector Mahalanobis test of §5.3 with F1's own gyro-propagated gravity direction û.
 bool GravityMonitor::vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro,
-                                 double g_pred) {
-  // û ← exp(−[ω]× T)·û (u = Rᵀe_z obeys u̇ = u × ω), Rodrigues' formula.
-  const Eigen::Vector3d k = -gyro * config_.period;
+                                 double g_pred, double dt, double median_dt) {
+  // û ← exp(−[ω]× dt)·û (u = Rᵀe_z obeys u̇ = u × ω), Rodrigues' formula.
+  const Eigen::Vector3d k = -gyro * dt;
   const double angle = k.norm();
   if (angle > 1e-12) {
     const Eigen::Vector3d axis = k / angle;
@@ -45,10 +45,11 @@ bool GravityMonitor::vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d
     u_hat_ = u_hat_ * c + axis.cross(u_hat_) * s + axis * (axis.dot(u_hat_) * (1.0 - c));
     u_hat_.normalize();
   }
-  const double step_sigma = config_.sigma_gyro * config_.period;
-  p_u_ += step_sigma * step_sigma;
+  // p_u += σ_ω²·T̄·dt: σ_ω per sample as the density σ_ω²·T̄ ((σ_ω T)² on a regular log).
+  p_u_ += config_.sigma_gyro * config_.sigma_gyro * median_dt * dt;
   if (!u_seeded_) return true;  // no reference direction yet: the norm test decides
-  if (since_accept_ > config_.lockout && gyro.norm() < config_.lockout_omega) {
+  // "more than lockout_s without an accept" = more than lround(lockout_s / T̄) samples.
+  if (since_accept_ > config_.lockout_s + 0.5 * median_dt && gyro.norm() < config_.lockout_omega) {
     // Lock-out guard: nothing accepted for long while the gyro says "still": norm test alone.
     if (lockout_count_ == 0) ++lockouts_;
     ++lockout_count_;
@@ -84,10 +85,15 @@ void GravityMonitor::track_direction(const Eigen::Vector3d& a) {
 }
 
 const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
-                                                 const Eigen::Vector3d* gyro) {
+                                                 const Eigen::Vector3d* gyro, double dt,
+                                                 double median_dt, bool long_gap) {
   out_.gamma_f = true;
   out_.mahalanobis = 0.0;
-  const double p_pred = p_g_ + config_.q_g * config_.period;  // ALGORITHM §5.3 predict
+  if (long_gap) {  // re-acquisition: QRI must be earned again, û re-seeded by the next accept
+    run_ = 0.0;
+    u_seeded_ = false;
+  }
+  const double p_pred = p_g_ + config_.q_g * dt;  // ALGORITHM §5.3 predict
   const double r_g = config_.sigma_norm * config_.sigma_norm + config_.sigma_qs * config_.sigma_qs;
   const double s = p_pred + r_g;
   out_.s = s;
@@ -103,7 +109,7 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
     if (config_.gyro_gate > 0.0)
       raw = raw && gyro_ok && gyro->squaredNorm() < config_.gyro_gate * config_.gyro_gate;
     if (config_.vector_test && gyro_ok) {
-      const bool vector_ok = vector_test(accel, *gyro, g_hat_);
+      const bool vector_ok = vector_test(accel, *gyro, g_hat_, long_gap ? 0.0 : dt, median_dt);
       raw = raw && vector_ok;
     }
     if (raw) {
@@ -114,17 +120,23 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
     }
   }
   if (!raw) p_g_ = p_pred;
-  since_accept_ = raw ? 0 : since_accept_ + 1;
+  // Durations: each sample adds its dt (after a long gap: one median dt, the gap itself is no
+  // evidence of anything); a threshold d is met at d − T̄/2 (see the header).
+  const double span = long_gap ? median_dt : dt;
+  const double half = 0.5 * median_dt;
+  since_accept_ = raw ? 0.0 : since_accept_ + span;
   if (raw) reacquired_ = false;
-  if (config_.reacquire > 0 && since_accept_ > config_.reacquire && !reacquired_) {
+  if (config_.reacquire_s > 0.0 && since_accept_ > config_.reacquire_s + half && !reacquired_) {
     p_g_ += config_.sigma_reacquire * config_.sigma_reacquire;  // re-acquisition, §5.3
     reacquired_ = true;
     ++reacquisitions_;
   }
-  run_ = raw ? run_ + 1 : 0;
-  const bool qri = run_ >= config_.debounce;  // debounce, §5.3
-  if (qri && !qri_prev_ && off_run_ >= config_.forget_min_off) out_.gamma_f = false;  // §5.2
-  off_run_ = qri ? 0 : off_run_ + 1;
+  run_ = raw ? run_ + span : 0.0;
+  const bool qri = raw && run_ >= config_.debounce_s - half;  // debounce, §5.3
+  if (qri && !qri_prev_ && off_run_ >= config_.forget_min_off_s - half) {
+    out_.gamma_f = false;  // §5.2
+  }
+  off_run_ = qri ? 0.0 : off_run_ + span;
   qri_prev_ = qri;
   out_.raw = raw;
   out_.qri = qri;

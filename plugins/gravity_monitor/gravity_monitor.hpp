@@ -1,25 +1,32 @@
 // F1, the fault monitor / gravity filter of the hybrid filter (ALGORITHM §5.3, §5.2).
 //
 // A scalar Kalman filter on the gravity magnitude g with an acceptance gate:
-//   predict  P_g⁻ = P_g + q_g·T                       e = ‖a‖ − ĝ,   S_g = P_g⁻ + R_g
+//   predict  P_g⁻ = P_g + q_g·dt                      e = ‖a‖ − ĝ,   S_g = P_g⁻ + R_g
 //   test     raw_k = [e² ≤ κ²·S_g]                      R_g = σ_‖a‖² + σ_qs²
 //   update   only if raw_k: K = P_g⁻/S_g, ĝ += K·e, P_g = (1 − K)·P_g⁻   (else P_g = P_g⁻)
-// QRI (γ_g) = 1 only after N_on consecutive raw accepts (debounce, §5.3); one reject sets it to 0.
-// γ_f = 0 exactly on the step where QRI goes 0→1 (§5.2), else 1. Optionally the preceding
-// QRI = 0 run must have lasted at least `forget_min_off` samples for γ_f to fire (ALGORITHM §13.5:
-// fire forgetting only on a long-enough dynamic spell; 0 = the seed's rule).
+// Time: step() takes the sample's own dt (s, from the stamps) and the median dt T̄; every
+// duration is a time, counted by summing the dts of the samples it spans (each sample stands for
+// its dt; a comparison "covers d" is made to half a sample, d − T̄/2, so that on a regular log
+// a duration d is exactly lround(d / T̄) samples, the seed's N_on = 50 ms · f_s):
+// QRI (γ_g) = 1 only once the current run of raw accepts covers `debounce_s` (debounce, §5.3);
+// one reject sets it to 0. γ_f = 0 exactly on the step where QRI goes 0→1 (§5.2), else 1.
+// Optionally the preceding QRI = 0 run must have lasted at least `forget_min_off_s` for γ_f to
+// fire (ALGORITHM §13.5: fire forgetting only on a long-enough dynamic spell; 0 = the seed's rule).
+// A long gap (the caller's SampleClock says kLongGap) ends the accept run and unseeds û: the
+// samples after it must re-earn QRI = 1 from scratch (re-acquisition); P_g grows by q_g·dt.
 //
 // Optional tests, ANDed with the norm test (§5.3 [E]):
 //  - gyro gate ("low speed"): ‖ω‖ < ω_qs (ALGORITHM §13.3, the guard against false accepts).
 //  - vector Mahalanobis test d² = rᵀ S_a⁻¹ r ≤ χ²₃(0.99) = 11.34, r = a − ĝ·û.
 //    Deviation from §5.3, stated: §5.3 takes û = u(θ̂⁻) and P_θ from the angle filter F3; as a
 //    graph node F1 has no access to F3 without a cycle, so F1 tracks its own gravity direction û
-//    (propagated with the gyro, û ← exp(−[ω]×T)·û, corrected by accepted samples with a scalar
-//    gain) and its tilt variance p_u (grows by (σ_ω T)² per sample). With isotropic noise
+//    (propagated with the gyro, û ← exp(−[ω]×dt)·û, corrected by accepted samples with a scalar
+//    gain) and its tilt variance p_u (grows by σ_ω²·T̄·dt: σ_ω per sample at the median rate as
+//    a density, (σ_ω T)² per sample on a regular log). With isotropic noise
 //    S_a = ĝ² p_u (I − ûûᵀ) + (σ_a² + σ_qs²) I, so d² = r∥²/s₀ + r⊥²/(ĝ² p_u + s₀) in closed form.
-//    Lock-out guard: after `lockout` samples without an accept while ‖ω‖ < ω_qs, the norm test
+//    Lock-out guard: after `lockout_s` without an accept while ‖ω‖ < ω_qs, the norm test
 //    alone decides (and the next accept re-seeds û). Needs the gyro.
-//  - re-acquisition (§5.3): after `reacquire` samples without an accept, P_g += σ_re² once.
+//  - re-acquisition (§5.3): after `reacquire_s` without an accept, P_g += σ_re² once.
 // Missing input (non-finite accel): counted, F1 predicts only, raw = 0 (QRI drops).
 //
 // Invariants: P_g > 0 and finite; û unit; outputs always finite. No allocation in step().
@@ -31,22 +38,21 @@
 namespace fusegraph::hybrid {
 
 struct GravityMonitorConfig {
-  double period = 1.0 / 200.0;  // T_m, s
-  double gravity = 9.80665;     // initial ĝ, m/s²
-  double p0 = 0.1 * 0.1;        // P_g,0, (m/s²)²
-  double q_g = 1e-6;            // scale drift, (m/s²)²/s
+  double gravity = 9.80665;    // initial ĝ, m/s²
+  double p0 = 0.1 * 0.1;       // P_g,0, (m/s²)²
+  double q_g = 1e-6;           // scale drift, (m/s²)²/s
   double sigma_norm = 0.0147;  // σ_‖a‖ ≈ per-axis accelerometer noise, m/s² (§5.7 at 200 Hz)
   double sigma_qs = 0.1;       // tolerated micro-acceleration, m/s² (the main tuning knob)
   double kappa = 3.0;          // gate, standard deviations
-  int debounce = 10;           // N_on, samples (50 ms at 200 Hz)
-  int forget_min_off = 0;      // samples of QRI = 0 needed before γ_f fires; 0 = seed
-  double gyro_gate = 0.0;      // ω_qs, rad/s; 0 = off
+  double debounce_s = 0.05;    // N_on as a duration, s (§5.3: 50 ms)
+  double forget_min_off_s = 0.0;  // QRI = 0 run needed before γ_f fires, s; 0 = seed
+  double gyro_gate = 0.0;         // ω_qs, rad/s; 0 = off
   bool vector_test = false;
   double vector_threshold = 11.34;  // χ²₃(0.99)
   double sigma_gyro = 1.75e-3;      // σ_ω per sample, rad/s (vector test's p_u growth)
   double lockout_omega = 1.5;       // ‖ω‖ below which the lock-out guard counts, rad/s
-  int lockout = 2000;               // samples (10 s at 200 Hz)
-  int reacquire = 2000;             // samples (10 s at 200 Hz); 0 = off
+  double lockout_s = 10.0;          // s
+  double reacquire_s = 10.0;        // s; 0 = off
   double sigma_reacquire = 0.2;     // m/s²
 };
 
@@ -69,8 +75,11 @@ class GravityMonitor {
     reset();
   }
   void reset();
-  /// One sample. `gyro` may be null (no gyro connected: gyro gate and vector test off).
-  const GravityMonitorOutput& step(const Eigen::Vector3d& accel, const Eigen::Vector3d* gyro);
+  /// One sample, `dt` (s) after the previous one, `median_dt` the recording's median dt (s);
+  /// `long_gap`: the dt was a long gap (re-acquire). `gyro` may be null (no gyro connected:
+  /// gyro gate and vector test off). The first sample has dt = 0.
+  const GravityMonitorOutput& step(const Eigen::Vector3d& accel, const Eigen::Vector3d* gyro,
+                                   double dt, double median_dt, bool long_gap = false);
 
   /// Sets ĝ, σ_‖a‖ and (if > 0) σ_ω from a rest period (§13.1): accelerometer mean norm and
   /// per-axis noise, gyro per-axis noise. Non-finite or non-positive values are ignored.
@@ -84,22 +93,23 @@ class GravityMonitor {
   std::int64_t lockouts() const { return lockouts_; }
 
  private:
-  bool vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro, double g_pred);
+  bool vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro, double g_pred, double dt,
+                   double median_dt);
   void track_direction(const Eigen::Vector3d& a);
 
   GravityMonitorConfig config_;
   GravityMonitorOutput out_;
   double g_hat_ = 9.80665;
   double p_g_ = 0.01;
-  int run_ = 0;      // consecutive raw accepts
-  int off_run_ = 0;  // length of the current QRI = 0 run
-  int since_accept_ = 0;
+  double run_ = 0.0;           // s covered by the current run of raw accepts
+  double off_run_ = 0.0;       // s covered by the current QRI = 0 run
+  double since_accept_ = 0.0;  // s since the last accept
   bool reacquired_ = false;
   bool qri_prev_ = false;
   Eigen::Vector3d u_hat_ = Eigen::Vector3d::UnitZ();
   double p_u_ = 1.0;  // rad²
   bool u_seeded_ = false;
-  int lockout_count_ = 0;
+  std::int64_t lockout_count_ = 0;
   std::int64_t missing_ = 0;
   std::int64_t reacquisitions_ = 0;
   std::int64_t lockouts_ = 0;

@@ -11,27 +11,25 @@ namespace fusegraph::hybrid {
 
 void GravityMonitorNode::configure(const Params& p, Ports& ports) {
   GravityMonitorConfig c;
-  const double rate = p.number("rate", 200.0, "sample rate f_s", Check::positive(), "Hz");
-  c.period = 1.0 / rate;
   c.gravity = p.number("gravity", c.gravity, "initial ĝ", Check::positive(), "m/s²");
   c.p0 = p.number("p0", c.p0, "P_g,0", Check::positive(), "(m/s²)²");
   c.q_g = p.number("q_g", c.q_g, "scale drift q_g of ĝ", Check::nonnegative(), "(m/s²)²/s");
   c.sigma_norm = p.number("sigma_accel", c.sigma_norm,
-                          "σ_‖a‖ ≈ per-axis accelerometer noise per sample; set it from the data "
-                          "(noise file or init_from_rest_s, ALGORITHM §13.1)",
+                          "σ_‖a‖ ≈ per-axis accelerometer noise per sample at the recording's "
+                          "rate; set it from the data (noise file or init_from_rest_s, "
+                          "ALGORITHM §13.1)",
                           Check::positive(), "m/s²");
   c.sigma_qs =
       p.number("sigma_qs", c.sigma_qs, "tolerated micro-acceleration (the gate width's main knob)",
                Check::nonnegative(), "m/s²");
   c.kappa = p.number("kappa", c.kappa, "acceptance gate", Check::positive(), "σ");
-  const double debounce_s = p.number("debounce_s", 0.05, "N_on: consecutive accepts before QRI = 1",
-                                     Check::nonnegative(), "s");
-  c.debounce = std::max(1, static_cast<int>(std::lround(debounce_s * rate)));
-  c.forget_min_off = static_cast<int>(std::lround(
+  c.debounce_s =
+      p.number("debounce_s", c.debounce_s, "N_on: raw accepts must cover this long before QRI = 1",
+               Check::nonnegative(), "s");
+  c.forget_min_off_s =
       p.number("forget_min_off_s", 0.0,
                "γ_f fires only after a QRI = 0 run at least this long (0 = seed, ALGORITHM §13.5)",
-               Check::nonnegative(), "s") *
-      rate));
+               Check::nonnegative(), "s");
   c.gyro_gate = p.number("gyro_gate", 1.5,
                          "QRI needs ‖ω‖ below this when the gyro is connected (0 = off; ALGORITHM "
                          "§5.3, §13.3)",
@@ -40,17 +38,17 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
                             "also require the vector Mahalanobis test (needs the gyro, §5.3)");
   c.vector_threshold = p.number("vector_threshold", c.vector_threshold,
                                 "χ²₃ gate of the vector test", Check::positive());
-  c.sigma_gyro = p.number("sigma_gyro", c.sigma_gyro, "gyro noise per sample (vector test)",
+  c.sigma_gyro = p.number("sigma_gyro", c.sigma_gyro,
+                          "gyro noise per sample at the recording's rate (vector test; integrated "
+                          "as the density σ²·(median dt))",
                           Check::positive(), "rad/s");
-  c.lockout = static_cast<int>(std::lround(
-      p.number("lockout_s", 10.0, "vector-test lock-out guard", Check::positive(), "s") * rate));
+  c.lockout_s =
+      p.number("lockout_s", c.lockout_s, "vector-test lock-out guard", Check::positive(), "s");
   c.lockout_omega = p.number("lockout_omega", c.lockout_omega, "‖ω‖ under which the guard counts",
                              Check::positive(), "rad/s");
-  c.reacquire = static_cast<int>(
-      std::lround(p.number("reacquire_s", 10.0,
+  c.reacquire_s = p.number("reacquire_s", c.reacquire_s,
                            "add σ_re² to P_g once after this long without an accept (0 = off)",
-                           Check::nonnegative(), "s") *
-                  rate));
+                           Check::nonnegative(), "s");
   c.sigma_reacquire = p.number("sigma_reacquire", c.sigma_reacquire, "re-acquisition σ_re",
                                Check::nonnegative(), "m/s²");
   const std::string noise = p.optional_path(
@@ -64,12 +62,14 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
       c.sigma_gyro = n.gyroscope->sigma_per_sample;
     }
   }
-  init_rest_ = static_cast<int>(std::lround(
-      p.number(
-          "init_from_rest_s", 0.0,
-          "estimate ĝ, sigma_accel (and sigma_gyro) from this much start-up rest (0 = off, §13.1)",
-          Check::nonnegative(), "s") *
-      rate));
+  init_rest_s_ = p.number(
+      "init_from_rest_s", 0.0,
+      "estimate ĝ, sigma_accel (and sigma_gyro) from this much start-up rest (0 = off, §13.1)",
+      Check::nonnegative(), "s");
+  max_gap_s_ = p.number("max_gap_s", 0.5,
+                        "a longer gap between stamps re-acquires: QRI must be earned again and "
+                        "the vector test re-seeds its direction",
+                        Check::positive(), "s");
   config_ = c;
   ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
   ports.optional_input("gyro", types::kVector3, gyro_in_,
@@ -85,9 +85,11 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
 
 void GravityMonitorNode::start() {
   monitor_.configure(config_);
+  clock_.configure(max_gap_s_);
   rest_.clear();
   rest_gyro_.clear();
-  initializing_ = init_rest_ > 0;
+  rest_start_ = 0.0;
+  initializing_ = init_rest_s_ > 0.0;
   samples_ = qri_samples_ = gamma_f_zero_ = missing_ = 0;
 }
 
@@ -99,13 +101,21 @@ void GravityMonitorNode::step(const Tick& tick) {
   const bool have_gyro = gyro_in_.connected();
   if (have_gyro)
     gyro = gyro_in_.valid() ? Eigen::Vector3d(gyro_in_.value()) : Eigen::Vector3d::Constant(nan);
+  const double t = accel_in_.valid() ? accel_in_.stamp() : tick.time;
+  // Time from the stamps (accelerometer port, else the clock's): a repeated, backward or
+  // non-finite stamp is skipped (outputs left as they were) and counted by the clock.
+  const SampleClock::Step s = clock_.tick(t);
+  if (!SampleClock::accepted(s)) return;
   ++samples_;
   if (!accel.allFinite()) ++missing_;
-  const double t = accel_in_.valid() ? accel_in_.stamp() : tick.time;
+  const double median = clock_.median_dt();
   if (initializing_) {  // start-up rest (§13.1): QRI = 0 until the statistics are in
+    if (rest_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
     rest_.add(accel);
     if (have_gyro) rest_gyro_.add(gyro);
-    if (rest_.count() >= init_rest_) {
+    // The rest covers init_from_rest_s once its samples (one median dt each) do, to half a
+    // sample: lround(init_from_rest_s / T̄) samples of a regular log.
+    if (median > 0.0 && clock_.stamp() - rest_start_ + median >= init_rest_s_ - 0.5 * median) {
       monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()),
                                    std::sqrt(rest_gyro_.variance().mean()));
       initializing_ = false;
@@ -119,7 +129,8 @@ void GravityMonitorNode::step(const Tick& tick) {
     d2_out_.set(0.0, t);
     return;
   }
-  const GravityMonitorOutput& o = monitor_.step(accel, have_gyro ? &gyro : nullptr);
+  const GravityMonitorOutput& o = monitor_.step(accel, have_gyro ? &gyro : nullptr, clock_.dt(),
+                                                median, s == SampleClock::Step::kLongGap);
   qri_samples_ += o.qri;
   gamma_f_zero_ += !o.gamma_f;
   // Only the outputs something reads (fixed at start()).
@@ -134,6 +145,7 @@ void GravityMonitorNode::step(const Tick& tick) {
 
 void GravityMonitorNode::report(Report& r) const {
   r.count("samples", samples_);
+  clock_.report(r);
   r.count("quasi-static samples (QRI = 1)", qri_samples_);
   r.count("forgetting triggers (γ_f = 0)", gamma_f_zero_);
   if (missing_ > 0) r.count("accel missing or non-finite", missing_, "treated as not quasi-static");

@@ -10,11 +10,15 @@
 //           innovation scalar  ‖a‖ − ĝ⁻, m/s²
 //           S          scalar  P_g⁻ + R_g, (m/s²)²
 //           mahalanobis scalar d² of the vector test (0 when off)
+// Time: from the accel port's stamps (fusegraph::SampleClock): dt per sample, durations in
+// seconds; repeated/backward/non-finite stamps skipped and counted; a gap above max_gap_s
+// restarts the debounce and the vector test's direction (re-acquisition).
 // Parameters (units, defaults) are listed in README.md and by `fusegraph plugins gravity_monitor`.
 #pragma once
 
 #include <cstdint>
 
+#include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
 #include "fusegraph/rest_statistics.hpp"
 #include "gravity_monitor.hpp"
@@ -32,7 +36,10 @@ class GravityMonitorNode final : public Node {
  private:
   GravityMonitorConfig config_;
   GravityMonitor monitor_;
-  int init_rest_ = 0;  // samples
+  double init_rest_s_ = 0.0;  // s
+  double max_gap_s_ = 0.5;    // s
+  SampleClock clock_;
+  double rest_start_ = 0.0;  // stamp of the first rest sample
   RestStatistics<3> rest_, rest_gyro_;
   bool initializing_ = false;
   std::int64_t samples_ = 0, qri_samples_ = 0, gamma_f_zero_ = 0, missing_ = 0;

@@ -115,9 +115,17 @@ void AngleFilter::apply_roll_pitch_correction(const Eigen::Vector2d& delta) {
   }
 }
 
+void AngleFilter::reinitialize_tilt(const Eigen::Vector3d& specific_force) {
+  const double yaw = euler()(2);
+  const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(specific_force);
+  const std::int64_t refused = refused_;
+  initialize(Eigen::Vector3d(tilt(0), tilt(1), yaw));
+  refused_ = refused;
+}
+
 void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,
-                          const Eigen::Matrix2d& p_d) {
-  const double t = config_.period;
+                          const Eigen::Matrix2d& p_d, double dt, double t2) {
+  const double t = dt;
   if (config_.propagation == Propagation::kExact) {
     // Exact attitude propagation (ALGORITHM §13.2): quaternion exponential of ω_c·T.
     // fast_math: the same functions without libm trigonometry (results equal to rounding).
@@ -139,10 +147,10 @@ void AngleFilter::predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d&
     euler_(2) = wrap_angle(euler_(2));
     sync_quaternion();
   }
-  // P⁻ = P + T²·Q_θ, Q_θ = (E Σ_ω Eᵀ)_12 + P_d + σ_fl² I  (ALGORITHM §5.5)
+  // P⁻ = P + dt·T̄·Q_θ, Q_θ = (E Σ_ω Eᵀ)_12 + P_d + σ_fl² I  (ALGORITHM §5.5, T² = dt·T̄)
   const Eigen::Matrix2d q =
       kalman::project_covariance(e.topRows<2>(), config_.sigma_gyro, gyro_diagonal_);
-  const double t2 = t * t, floor2 = config_.sigma_floor * config_.sigma_floor;
+  const double floor2 = config_.sigma_floor * config_.sigma_floor;
   const double p01 = p_(0, 1) + t2 * (q(0, 1) + 0.5 * (p_d(0, 1) + p_d(1, 0)));
   p_(0, 0) += t2 * (q(0, 0) + p_d(0, 0) + floor2);
   p_(1, 1) += t2 * (q(1, 1) + p_d(1, 1) + floor2);

@@ -1,11 +1,17 @@
 // F3, the angular position filter of the hybrid filter (ALGORITHM §5.5).
 //
 // State x_θ = [θ1 roll, θ2 pitch] (rad) with covariance P_θ (2×2); yaw θ3 open loop.
-//   predict  exact (default, ALGORITHM §13.2): q⁻ = q ⊗ exp(ω_c·T), θ⁻ = euler(q⁻)
-//            euler (the seed, §1.2/§5.5):      θ⁻_12 = θ_12 + T·E_12(θ̄)·ω_c, θ3 += T·E_3(θ̄)·ω_c
+// Time: every prediction takes the dt of its own sample (from the stamps, fusegraph::SampleClock)
+// and the median dt T̄ of the recording; the seed's T is dt.
+//   predict  exact (default, ALGORITHM §13.2): q⁻ = q ⊗ exp(ω_c·dt), θ⁻ = euler(q⁻)
+//            euler (the seed, §1.2/§5.5):      θ⁻_12 = θ_12 + dt·E_12(θ̄)·ω_c, θ3 += dt·E_3(θ̄)·ω_c
 //            with ω_c = ω − ω_corr the drift-compensated body rate (so E_12·ω_corr = x̂_d, §5.5
 //            u_k = T(E_12 ω − x̂_d)).
-//            P⁻ = P + T²·[(E Σ_ω Eᵀ)_12 + P_d + σ_fl² I]                        (§5.5 Q_θ)
+//            P⁻ = P + dt·T̄·[(E Σ_ω Eᵀ)_12 + P_d + σ_fl² I]                     (§5.5 Q_θ)
+//            The seed's T² with T = dt·T̄/T̄: Σ_ω, σ_fl² are per-sample variances at the median
+//            rate, so σ²·T̄ is their white-noise density and the growth is linear in the actual
+//            dt (a gap of 3 samples grows P by 3 samples' worth). On a regular log dt = T̄ and
+//            this is the seed's T² exactly.
 //   update   (only when γ_θ = 1) y = tilt(a) (§1.3), innovation e = y − θ⁻ wrapped to (−π, π],
 //            R_θ = J Σ_a Jᵀ + (σ_qs/g)² I, Joseph form (§4.1, written out for H = I and 2×2).
 //            Exact mode takes e from a and q⁻ directly (fast_math::tilt_minus_roll_pitch: one
@@ -33,7 +39,6 @@ namespace fusegraph::hybrid {
 enum class Propagation { kExact, kEuler };
 
 struct AngleFilterConfig {
-  double period = 1.0 / 200.0;  // T, s
   Propagation propagation = Propagation::kExact;
   Eigen::Matrix3d sigma_gyro = Eigen::Matrix3d::Identity() * 1.75e-3 * 1.75e-3;  // Σ_ω, (rad/s)²
   Eigen::Matrix3d sigma_accel = Eigen::Matrix3d::Identity() * 0.0147 * 0.0147;   // Σ_a, (m/s²)²
@@ -59,11 +64,15 @@ class AngleFilter {
   void reset();
   /// Sets the attitude (roll, pitch, yaw) and P = p0·I.
   void initialize(const Eigen::Vector3d& euler);
+  /// Re-acquisition after a long gap: roll and pitch from the accelerometer's specific force f
+  /// (finite, non-zero), yaw kept, P = p0·I.
+  void reinitialize_tilt(const Eigen::Vector3d& specific_force);
 
-  /// Prediction with the compensated body rate ω_c (rad/s); `e` = E(θ̄); `p_d` = Euler-rate
-  /// drift covariance (2×2) from F2 (zero when there is no F2).
-  void predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e,
-               const Eigen::Matrix2d& p_d);
+  /// Prediction over `dt` (s) with the compensated body rate ω_c (rad/s); `e` = E(θ̄); `p_d` =
+  /// Euler-rate drift covariance (2×2) from F2 (zero when there is no F2); `t2` = dt·T̄ (s², the
+  /// seed's T²; T̄ = median dt). dt = t2 = 0 leaves the state and P as they are.
+  void predict(const Eigen::Vector3d& omega_c, const Eigen::Matrix3d& e, const Eigen::Matrix2d& p_d,
+               double dt, double t2);
   /// Update with the accelerometer's specific force f (m/s², finite, non-zero): y = tilt(f);
   /// `j` = J(θ̄). Returns false if refused.
   bool update(const Eigen::Vector3d& specific_force, const Eigen::Matrix<double, 2, 3>& j);

@@ -12,7 +12,7 @@ void DriftFilter::reset() {
   if (config_.state == DriftState::kEulerRate) {
     p_(2, 2) = 0.0;  // unused third state
   }
-  off_run_ = 0;
+  off_time_ = 0.0;
   innovation_.setZero();
   s_.setZero();
   gain_.setZero();
@@ -31,9 +31,9 @@ void DriftFilter::set_initial(const Eigen::Vector3d& body_bias, const Matrix23& 
   }
 }
 
-void DriftFilter::predict(bool gamma_f, bool qri) {
+void DriftFilter::predict(bool gamma_f, bool qri, double dt) {
   const int n = dimension();
-  double inflation = config_.q_d * config_.period;  // Q = q_d·T·I
+  double inflation = config_.q_d * dt;  // Q = q_d·dt·I
   double forget = 0.0;
   if (!gamma_f) {
     switch (config_.forgetting) {
@@ -42,12 +42,12 @@ void DriftFilter::predict(bool gamma_f, bool qri) {
       case Forgetting::kSeed:  // Q_F = σ_f² I, ALGORITHM §5.4 [S]
         forget = config_.sigma_f * config_.sigma_f;
         break;
-      case Forgetting::kMild:  // Q_F = q_dyn·T·L_off·I, ALGORITHM §5.4 [E]
-        forget = config_.mild_factor * config_.q_d * config_.period * off_run_;
+      case Forgetting::kMild:  // Q_F = q_dyn·T·L_off·I = q_dyn·T_off·I, ALGORITHM §5.4 [E]
+        forget = config_.mild_factor * config_.q_d * off_time_;
         break;
     }
   }
-  off_run_ = qri ? 0 : off_run_ + 1;
+  off_time_ = qri ? 0.0 : off_time_ + dt;
   for (int i = 0; i < n; ++i) {
     double add = inflation;
     if (forget > 0.0) {

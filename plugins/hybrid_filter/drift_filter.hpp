@@ -5,10 +5,12 @@
 //    x_d = E_12(θ̄)·d_ω. Measurement y_d = x_d + v_d (H = I).
 //  - kBodyBias (ALGORITHM §13.4 [E]): b ∈ R³ = the body-frame gyro bias, which does not go
 //    stale when the attitude changes. Measurement y_d = E_12(θ̄)·b + v_d (H = E_12(θ̄)).
-// Random-walk model x_{k+1} = x_k + w, Q = q_d·T·I. Prediction with the forgetting factor (§5.4):
+// Random-walk model x_{k+1} = x_k + w, Q = q_d·dt·I (dt = this sample's own dt from the stamps).
+// Prediction with the forgetting factor (§5.4):
 //   P⁻ = P + Q + (1 − γ_f)·Q_F
 //   kSeed: Q_F = σ_f²·I ("σ_f² → ∞ ⇒ K_d → I")
-//   kMild: Q_F = q_dyn·T·L_off·I, L_off = length of the preceding QRI = 0 run, q_dyn = m·q_d
+//   kMild: Q_F = q_dyn·T_off·I, T_off = duration (s) of the preceding QRI = 0 run (the seed's
+//          T·L_off, summed over the actual dts), q_dyn = m·q_d
 //   kNone: no forgetting.
 // Bounded inflation (ALGORITHM §13.5): the forgetting term never raises a diagonal entry of P
 // above `p_max` (∞ = unbounded, the seed).
@@ -31,8 +33,7 @@ enum class Forgetting { kNone, kSeed, kMild };
 
 struct DriftFilterConfig {
   DriftState state = DriftState::kEulerRate;
-  double period = 1.0 / 200.0;  // T, s
-  double q_d = 1e-8;            // drift random walk, (rad/s)²/s
+  double q_d = 1e-8;  // drift random walk, (rad/s)²/s
   Forgetting forgetting = Forgetting::kSeed;
   double sigma_f = 0.05;                                   // kSeed: Q_F = σ_f² I, rad/s
   double mild_factor = 100.0;                              // kMild: q_dyn = mild_factor·q_d
@@ -55,8 +56,8 @@ class DriftFilter {
   /// Initial state: Euler-rate drift (kEulerRate) or body bias (kBodyBias) from a rest period.
   void set_initial(const Eigen::Vector3d& body_bias, const Matrix23& e12);
 
-  /// P⁻ = P + Q + (1 − γ_f)·Q_F. `qri` counts L_off for the mild forgetting.
-  void predict(bool gamma_f, bool qri);
+  /// P⁻ = P + q_d·dt·I + (1 − γ_f)·Q_F over `dt` (s). `qri` counts T_off for the mild forgetting.
+  void predict(bool gamma_f, bool qri, double dt);
   /// y_d = H x + v_d, v_d ~ N(0, R_d), H = I (kEulerRate) or E_12 (kBodyBias). Returns false if
   /// the update was refused (R_d not SPD or non-finite numbers); the state then stays predicted.
   bool update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d, const Matrix23& e12);
@@ -107,7 +108,7 @@ class DriftFilter {
   DriftFilterConfig config_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d p_ = Eigen::Matrix3d::Identity();
-  int off_run_ = 0;
+  double off_time_ = 0.0;  // s, current QRI = 0 run (mild forgetting)
   kalman::KalmanWorkspace<2, 2> ws2_;
   kalman::KalmanWorkspace<3, 2> ws3_;
   Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();

@@ -40,8 +40,6 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
                    "hybrid (§5) or standard (seed standard KF, baseline B2: γ_θ ≡ 1, no F2)",
                    {"hybrid", "standard"}) == "hybrid";
   c.mode = hybrid_ ? HybridMode::kHybrid : HybridMode::kStandard;
-  const double rate = p.number("rate", 200.0, "sample rate f_s", Check::positive(), "Hz");
-  c.period = 1.0 / rate;
   c.angle.propagation =
       p.text(
           "propagation", "exact",
@@ -50,10 +48,12 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
           ? Propagation::kExact
           : Propagation::kEuler;
   double sigma_a = p.number("sigma_accel", 0.0147,
-                            "accelerometer noise per sample and axis; set it from the data (noise "
-                            "file, init_from_rest_s; ALGORITHM §13.1)",
+                            "accelerometer noise per sample and axis at the recording's rate; set "
+                            "it from the data (noise file, init_from_rest_s; ALGORITHM §13.1)",
                             Check::positive(), "m/s²");
-  double sigma_w = p.number("sigma_gyro", 1.75e-3, "gyro noise per sample and axis (§13.1)",
+  double sigma_w = p.number("sigma_gyro", 1.75e-3,
+                            "gyro noise per sample and axis at the recording's rate (§13.1); "
+                            "integrated as the density σ²·(median dt)",
                             Check::positive(), "rad/s");
   const std::string noise = p.optional_path(
       "noise", "fusegraph-imu-noise file: sets sigma_accel, sigma_gyro (and q_d from drift_q)");
@@ -106,12 +106,16 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
   c.fit = p.text("fit", "best", "FOAW fit of the drift window", {"end", "best"}) == "end"
               ? FoawFit::kEnd
               : FoawFit::kBest;
-  c.window_cap = static_cast<int>(
-      p.integer("N", 100, "window cap (buffer N + 1)", Check::range(1, 100000), "samples"));
+  c.window_s = p.number("window_s", 0.5,
+                        "FOAW window cap N as a duration (§5.7: 0.5 s); N = window_s / median dt "
+                        "samples",
+                        Check::range(1e-6, 1000.0), "s");
   c.band =
       p.number("d", 0.0, "internal FOAW band (0 = 5σ_θ from Σ_a)", Check::nonnegative(), "rad");
-  c.n_min = static_cast<int>(p.integer("n_min", c.window_cap / 4, "internal FOAW γ_aew: n ≥ n_min",
-                                       Check::at_least(1), "samples"));
+  c.min_window_s = p.number("min_window_s", c.window_s / 4,
+                            "internal FOAW γ_aew: n ≥ n_min = min_window_s / median dt samples "
+                            "(default window_s / 4)",
+                            Check::positive(), "s");
   c.omega_max =
       p.number("omega_max", 1.0, "internal FOAW γ_aew: |θ̇_aw| ≤ ω_max", Check::positive(), "rad/s");
   c.kappa_r =
@@ -119,11 +123,14 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
   c.internal_window =
       p.boolean("internal_window", true,
                 "run FOAW inside when gamma_aew is not connected (false: F2 never updates)");
-  c.init_rest = static_cast<int>(std::lround(
+  c.init_rest_s =
       p.number("init_from_rest_s", 0.0,
                "estimate Σ_a, Σ_ω, gyro bias, tilt and d from this much start-up rest (0 = off)",
-               Check::nonnegative(), "s") *
-      rate));
+               Check::nonnegative(), "s");
+  c.max_gap_s = p.number("max_gap_s", 0.5,
+                         "a longer gap between stamps is not integrated: the tilt is re-acquired "
+                         "at the next quasi-static (standard: accelerometer) sample",
+                         Check::positive(), "s");
   config_ = c;
 
   ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s");
@@ -177,6 +184,7 @@ void HybridFilterNode::start() {
 void HybridFilterNode::step(const Tick& tick) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   HybridInput in;
+  in.stamp = gyro_in_.stamp();
   in.gyro = gyro_in_.valid() ? Eigen::Vector3d(gyro_in_.value()) : Eigen::Vector3d::Constant(nan);
   in.accel =
       accel_in_.valid() ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Constant(nan);
@@ -223,6 +231,9 @@ void HybridFilterNode::step(const Tick& tick) {
 
 void HybridFilterNode::report(Report& r) const {
   r.count("samples", samples_);
+  estimator_.clock().report(r);
+  if (estimator_.reacquisitions() > 0)
+    r.count("tilt re-acquisitions", estimator_.reacquisitions(), "after a long gap, P_θ = P_θ,0");
   r.count("F3 updates (γ_θ = 1)", gamma_theta_);
   if (hybrid_) {
     r.count("F2 updates (γ_d = 1)", gamma_d_);

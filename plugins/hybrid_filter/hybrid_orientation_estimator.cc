@@ -12,16 +12,32 @@ namespace fusegraph::hybrid {
 
 namespace rot = fusegraph::rotation;
 
+namespace {
+// Window buffers are sized for this rate at configure() (larger ones grow once, see the header).
+constexpr double kPresizedRate = 1000.0;  // Hz
+}  // namespace
+
 void HybridOrientationEstimator::configure(const HybridConfig& config) {
   config_ = config;
-  config_.angle.period = config_.period;
-  config_.drift.period = config_.period;
+  clock_.configure(config_.max_gap_s, config_.gap_ratio);  // throws on bad bounds
   angle_.configure(config_.angle);
   drift_.configure(config_.drift);
-  const int capacity = std::max(2, config_.window_cap + 1);
+  const double presized = std::ceil(std::max(0.0, config_.window_s) * kPresizedRate);
+  const int capacity = std::max(2, static_cast<int>(std::min(presized, 1e6)) + 1);
   e_ring_.resize(capacity);
   tilt_ring_.resize(capacity);
+  stamp_ring_.resize(capacity);
   reset();
+}
+
+void HybridOrientationEstimator::update_median_dependent() {
+  median_dt_ = clock_.median_dt();
+  window_cap_ = clock_.samples_for(config_.window_s);
+  if (window_cap_ + 1 > e_ring_.capacity()) {  // a recording faster than kPresizedRate: once
+    e_ring_.resize(window_cap_ + 1);
+    tilt_ring_.resize(window_cap_ + 1);
+    stamp_ring_.resize(window_cap_ + 1);
+  }
 }
 
 void HybridOrientationEstimator::reset() {
@@ -29,6 +45,13 @@ void HybridOrientationEstimator::reset() {
   drift_.configure(config_.drift);
   e_ring_.clear();
   tilt_ring_.clear();
+  stamp_ring_.clear();
+  clock_.reset();
+  median_dt_ = 0.0;
+  window_cap_ = 1;
+  reacquire_ = false;
+  rest_start_ = 0.0;
+  reacquisitions_ = 0;
   phi_g_.setZero();
   last_tilt_.setZero();
   last_r12_.setZero();
@@ -40,7 +63,7 @@ void HybridOrientationEstimator::reset() {
                                 5.0 * std::sqrt(config_.angle.sigma_accel(0, 0)) / g);
   rest_accel_.clear();
   rest_gyro_.clear();
-  initializing_ = config_.init_rest > 0;
+  initializing_ = config_.init_rest_s > 0.0;
   out_ = HybridOutput{};
   missing_gyro_ = 0;
   missing_accel_ = 0;
@@ -92,15 +115,16 @@ void HybridOrientationEstimator::publish() {
 }
 
 void HybridOrientationEstimator::push_window_sample(const Eigen::Vector2d& tilt,
-                                                    const Eigen::Vector2d& r12) {
+                                                    const Eigen::Vector2d& r12, double dt) {
   Eigen::Vector2d unwrapped = tilt;
   if (e_ring_.size() == 0) {
     phi_g_ = tilt;  // e starts at 0 in every QRI = 1 run; only slopes matter
   } else {
-    // φ_g,k = φ_g,k−1 + T·E_12(θ̄)·ω_b (ALGORITHM §5.4), integrated with the trapezoidal rule:
-    // the rectangle rule lags the sampled angle by T/2·θ̇, which biases the window slope by
-    // T/2·θ̈ (≈ 5e-3 rad/s for a 1.2 s gait sway at 200 Hz; measured on the test generator).
-    phi_g_ += 0.5 * config_.period * (r12 + last_r12_);
+    // φ_g,k = φ_g,k−1 + dt·E_12(θ̄)·ω_b (ALGORITHM §5.4), integrated with the trapezoidal rule
+    // over the sample's own dt: the rectangle rule lags the sampled angle by T/2·θ̇, which
+    // biases the window slope by T/2·θ̈ (≈ 5e-3 rad/s for a 1.2 s gait sway at 200 Hz; measured
+    // on the test generator).
+    phi_g_ += 0.5 * dt * (r12 + last_r12_);
     const double step = tilt(0) - last_tilt_(0);  // roll near ±π (wrap_angle is exact below π)
     unwrapped(0) =
         last_tilt_(0) + (std::abs(step) < std::numbers::pi ? step : rot::wrap_angle(step));
@@ -109,15 +133,19 @@ void HybridOrientationEstimator::push_window_sample(const Eigen::Vector2d& tilt,
   last_tilt_ = unwrapped;
   e_ring_.push(phi_g_ - unwrapped);
   if (config_.internal_window) tilt_ring_.push(unwrapped);
+  stamp_ring_.push(clock_.stamp(), uniform_spacing(dt, median_dt_));
 }
 
 Eigen::Matrix2d HybridOrientationEstimator::drift_measurement_covariance(
     int n, const Eigen::Matrix<double, 2, 3>& j, const Eigen::Matrix3d& e) const {
-  // R_d = κ_R [c_fit(n)·J Σ_a Jᵀ + c_g(n)·(E Σ_ω Eᵀ)_12]  (ALGORITHM §5.4)
-  const double c_fit = foaw_slope_variance_factor(config_.fit, n, config_.period);
+  // R_d = κ_R [c_fit(n)·J Σ_a Jᵀ + c_g(n)·(E Σ_ω Eᵀ)_12]  (ALGORITHM §5.4), over the stamps
+  // of the window: c_fit = var(slope)/σ², c_g = (1 or 1.2)·T̄/τ_n (the slope of the integrated
+  // gyro noise of density σ_ω²·T̄ over the window's span τ_n; 1/n or 1.2/n when uniform).
+  const double c_fit = foaw_slope_variance_factor(stamp_ring_, n, config_.fit, median_dt_);
   double c_g = 1.0;  // seed measurement: instantaneous gyro rate
   if (config_.drift_measurement == DriftMeasurement::kWindow) {
-    c_g = (config_.fit == FoawFit::kEnd ? 1.0 : 1.2) / n;
+    const double k = config_.fit == FoawFit::kEnd ? 1.0 : 1.2;
+    c_g = stamp_ring_.uniform(n) ? k / n : k * median_dt_ / window_span(stamp_ring_, n, median_dt_);
   }
   const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
   return config_.kappa_r *
@@ -127,13 +155,22 @@ Eigen::Matrix2d HybridOrientationEstimator::drift_measurement_covariance(
 }
 
 const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
-  if (!in.gyro.allFinite()) {  // cannot propagate: hold the state, count
-    ++missing_gyro_;
+  if (!in.gyro.allFinite()) {  // cannot propagate: hold the state, count; the next sample's dt
+    ++missing_gyro_;           // spans this one
     return out_;
   }
+  const SampleClock::Step tick = clock_.tick(in.stamp);
+  out_.clock = tick;
+  out_.dt = 0.0;
+  if (!SampleClock::accepted(tick)) return out_;  // repeated/backward/NaN stamp: counted, held
+  if (clock_.median_dt() != median_dt_) update_median_dependent();
+  const bool long_gap = tick == SampleClock::Step::kLongGap;
+  const double elapsed_dt = clock_.dt();          // 0 for the first stamp
+  const double dt = long_gap ? 0.0 : elapsed_dt;  // integrated by F3 and φ_g
   const bool accel_ok = in.accel.allFinite() && in.accel.squaredNorm() > 0.0;
   if (!accel_ok) ++missing_accel_;
   if (initializing_) {
+    if (rest_accel_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
     if (accel_ok) rest_accel_.add(in.accel);
     rest_gyro_.add(in.gyro);
     if (rest_accel_.count() > 0) {
@@ -141,13 +178,26 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
       angle_.initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0));
       publish();
     }
-    if (std::max(rest_accel_.count(), rest_gyro_.count()) >= config_.init_rest) {
+    // Each sample stands for one median dt: k samples of a regular log cover k·T̄, and the rest
+    // ends at the sample that completes init_rest_s (to half a sample: lround(init_rest_s / T̄)
+    // samples on a regular log).
+    const double covered = clock_.stamp() - rest_start_ + median_dt_;
+    if (median_dt_ > 0.0 && covered >= config_.init_rest_s - 0.5 * median_dt_) {
       finish_rest_initialisation();
     }
     out_.initializing = initializing_;
+    out_.dt = dt;
+    last_gyro_ = in.gyro;
     return out_;
   }
   out_.initializing = false;
+  out_.dt = dt;
+  if (long_gap) {  // nothing to integrate over seconds of missing samples: re-acquire
+    reacquire_ = true;
+    e_ring_.clear();
+    tilt_ring_.clear();
+    stamp_ring_.clear();
+  }
 
   // Linearisation point θ̄ = the last a-posteriori estimate (ALGORITHM §1.1); E, J from its
   // sin/cos (computed once by F3 at the end of the previous step).
@@ -170,8 +220,10 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     if (!qri || !windowed) {  // ALGORITHM §4.2 buffer rule
       e_ring_.clear();
       tilt_ring_.clear();
+      stamp_ring_.clear();
     } else {
-      push_window_sample(fast_math::tilt_from_specific_force(in.accel), e.topRows<2>() * in.gyro);
+      push_window_sample(fast_math::tilt_from_specific_force(in.accel), e.topRows<2>() * in.gyro,
+                         dt);
     }
     Eigen::Vector2d rate = Eigen::Vector2d::Zero();
     if (in.window_given) {
@@ -182,23 +234,30 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
       FoawOptions<2> opt;
       opt.fit = config_.fit;
       opt.band = band_;
-      opt.max_window = config_.window_cap;
-      opt.period = config_.period;
-      const FoawEstimate<2> est = foaw_estimate(tilt_ring_, opt);
+      opt.max_window = window_cap_;
+      opt.period = median_dt_;
+      // N and n_min as durations (half a sample of slack: on a regular log exactly the
+      // samples_for() counts): with dropped samples a window of n samples spans more time.
+      const FoawEstimate<2> est =
+          foaw_estimate(tilt_ring_, stamp_ring_, opt, config_.window_s + 0.5 * median_dt_);
       n = est.window;
       rate = est.slope;
-      gamma_aew = n >= config_.n_min && rate.cwiseAbs().maxCoeff() <= config_.omega_max;
+      gamma_aew =
+          n >= 1 &&
+          window_span(stamp_ring_, n, median_dt_) >= config_.min_window_s - 0.5 * median_dt_ &&
+          rate.cwiseAbs().maxCoeff() <= config_.omega_max;
     }
     if (gamma_aew && (n < 1 || n >= e_ring_.size())) {  // window longer than this QRI run
       ++window_mismatch_;
       gamma_aew = false;
     }
     const bool gamma_d = qri && gamma_aew;  // ALGORITHM §5.2
-    drift_.predict(in.gamma_f, qri);
+    drift_.predict(in.gamma_f, qri, elapsed_dt);
     if (gamma_d) {
-      const Eigen::Vector2d y_d = config_.drift_measurement == DriftMeasurement::kWindow
-                                      ? window_slope(e_ring_, n, config_.fit, config_.period)
-                                      : Eigen::Vector2d(e.topRows<2>() * in.gyro - rate);
+      const Eigen::Vector2d y_d =
+          config_.drift_measurement == DriftMeasurement::kWindow
+              ? window_slope(e_ring_, stamp_ring_, n, config_.fit, median_dt_)
+              : Eigen::Vector2d(e.topRows<2>() * in.gyro - rate);
       drift_.update(y_d, drift_measurement_covariance(n, tilt_jacobian(), e), e.topRows<2>());
     } else {
       drift_.skip();
@@ -220,11 +279,28 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     omega_corr = drift_.body_correction(trig);
     p_d = drift_.euler_rate_covariance(e12);
   }
-  angle_.predict(in.gyro - omega_corr, e, p_d);
-  const bool gamma_theta = standard ? accel_ok : qri;
-  if (gamma_theta) {
+  // The seed integrates the sample's own rate over T (θ_k = θ_k−1 + T·ω_k): the attitude leads
+  // the true one by T/2. A step whose dt is not the median dt T̄ (jitter, a gap) integrates
+  //   dt·ω̄ = dt·(ω_k−1 + ω_k)/2 + T̄/2·(ω_k − ω_k−1)
+  // (the trapezoid plus the same T̄/2 lead), which is T̄·ω_k when dt = T̄: the lead stays T̄/2
+  // whatever the spacing, instead of jumping to dt/2 across a gap.
+  Eigen::Vector3d rate_in = in.gyro;
+  if (dt > 0.0 && median_dt_ > 0.0 && !uniform_spacing(dt, median_dt_)) {
+    const double w = 0.5 * median_dt_ / dt;
+    rate_in = (0.5 + w) * in.gyro + (0.5 - w) * last_gyro_;
+  }
+  last_gyro_ = in.gyro;
+  angle_.predict(rate_in - omega_corr, e, p_d, dt, dt * median_dt_);
+  bool gamma_theta = standard ? accel_ok : qri;
+  if (reacquire_ && gamma_theta) {  // after a long gap: the tilt from this sample, P = P_θ,0
+    angle_.reinitialize_tilt(in.accel);
+    reacquire_ = false;
+    ++reacquisitions_;
+    gamma_theta = false;
+  } else if (gamma_theta && !reacquire_) {
     angle_.update(in.accel, tilt_jacobian());
   } else {
+    gamma_theta = false;
     angle_.skip();
   }
   out_.gamma_theta = gamma_theta;

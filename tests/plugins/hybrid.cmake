@@ -17,3 +17,14 @@ fusegraph_add_test(hybrid_plugins_test
 fusegraph_add_test(hybrid_reference_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_reference_test.cc
   LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry)
+# Time from the stamps in gravity_monitor, adaptive_window and hybrid_filter (issue 10).
+fusegraph_add_test(hybrid_time_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_time_test.cc
+  LIBRARIES gravity_monitor_objects adaptive_window_objects hybrid_filter_objects
+    csv_source_objects csv_sink_objects plugin_entry fusegraph_test_support)
+# configs/hybrid_robust.yaml on simulated walks sampled at other rates, with jitter, drops and a
+# long gap; BROAD with 30 % of the rows dropped (issue 10).
+fusegraph_add_test(hybrid_time_sim_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/hybrid_time_sim_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects csv_source_objects csv_sink_objects
+    plugin_entry fusegraph_test_support)

@@ -17,10 +17,10 @@ namespace {
 
 constexpr double kT = 1.0 / 200.0;
 
+// Debounce of `debounce` samples of kT (the monitor counts durations in seconds).
 GravityMonitorConfig monitor_config(int debounce) {
   GravityMonitorConfig c;
-  c.period = kT;
-  c.debounce = debounce;
+  c.debounce_s = debounce * kT;
   return c;
 }
 
@@ -29,24 +29,24 @@ TEST(GravityMonitor, GateAcceptsGHatAndRejectsTenSigma) {
   const Eigen::Vector3d up(0.3, -0.2, 0.9);
   const Eigen::Vector3d dir = up.normalized();
   // ‖a‖ = ĝ: e = 0, always inside the zone.
-  const auto& a = f1.step(9.80665 * dir, nullptr);
+  const auto& a = f1.step(9.80665 * dir, nullptr, kT, kT);
   EXPECT_TRUE(a.raw);
   EXPECT_DOUBLE_EQ(a.innovation, 0.0);
   // Closed-form S of the next step: P_g⁻ + σ_‖a‖² + σ_qs².
   const auto& c = f1.config();
   const double s = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
   const double g_hat = f1.output().g_hat;
-  const auto& b = f1.step((g_hat + 10.0 * std::sqrt(s)) * dir, nullptr);
+  const auto& b = f1.step((g_hat + 10.0 * std::sqrt(s)) * dir, nullptr, kT, kT);
   EXPECT_NEAR(b.s, s, 1e-15);
   EXPECT_FALSE(b.raw);
   EXPECT_FALSE(b.qri);
   EXPECT_DOUBLE_EQ(b.g_hat, g_hat) << "a rejected sample must not move ĝ";
   // Just inside / just outside κ·√S.
   const double s2 = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
-  EXPECT_TRUE(f1.step((g_hat + 0.99 * c.kappa * std::sqrt(s2)) * dir, nullptr).raw);
+  EXPECT_TRUE(f1.step((g_hat + 0.99 * c.kappa * std::sqrt(s2)) * dir, nullptr, kT, kT).raw);
   const double g2 = f1.output().g_hat;
   const double s3 = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
-  EXPECT_FALSE(f1.step((g2 - 1.01 * c.kappa * std::sqrt(s3)) * dir, nullptr).raw);
+  EXPECT_FALSE(f1.step((g2 - 1.01 * c.kappa * std::sqrt(s3)) * dir, nullptr, kT, kT).raw);
 }
 
 TEST(GravityMonitor, ScalarKalmanUpdateMatchesClosedForm) {
@@ -58,7 +58,7 @@ TEST(GravityMonitor, ScalarKalmanUpdateMatchesClosedForm) {
   std::normal_distribution<double> noise(0.0, 0.02);
   for (int k = 0; k < 500; ++k) {
     const double m = 9.79 + noise(rng);
-    f1.step(Eigen::Vector3d(0, 0, m), nullptr);
+    f1.step(Eigen::Vector3d(0, 0, m), nullptr, kT, kT);
     const double pp = p + c.q_g * kT, s = pp + r, e = m - g;
     if (e * e <= c.kappa * c.kappa * s) {
       g += pp / s * e;
@@ -82,7 +82,7 @@ TEST(GravityMonitor, DebounceAndForgettingTriggerOnlyOnZeroToOne) {
     for (int k = 0; k < 5000; ++k) {
       const bool ok = accept(rng);
       const double norm = ok ? f1.output().g_hat : f1.output().g_hat + 3.0;  // 3 m/s² ≫ κ√S
-      const auto& o = f1.step(Eigen::Vector3d(norm, 0, 0), nullptr);
+      const auto& o = f1.step(Eigen::Vector3d(norm, 0, 0), nullptr, kT, kT);
       run = ok ? run + 1 : 0;
       const bool qri = run >= debounce;  // independent re-statement of the debounce rule
       ASSERT_EQ(o.raw, ok);
@@ -97,10 +97,12 @@ TEST(GravityMonitor, DebounceAndForgettingTriggerOnlyOnZeroToOne) {
 
 TEST(GravityMonitor, ForgettingNeedsLongEnoughDynamicSpellWhenAsked) {
   auto c = monitor_config(1);
-  c.forget_min_off = 5;
+  c.forget_min_off_s = 5 * kT;
   GravityMonitor f1(c);
   const double g = c.gravity;
-  auto run = [&](bool ok) { return f1.step(Eigen::Vector3d(0, 0, ok ? g : g + 3.0), nullptr); };
+  auto run = [&](bool ok) {
+    return f1.step(Eigen::Vector3d(0, 0, ok ? g : g + 3.0), nullptr, kT, kT);
+  };
   for (int k = 0; k < 10; ++k) run(false);
   EXPECT_FALSE(run(true).gamma_f);  // 10 ≥ 5 off samples
   for (int k = 0; k < 3; ++k) run(false);
@@ -113,37 +115,36 @@ TEST(GravityMonitor, GyroGateAndVectorTest) {
   c.vector_test = true;
   GravityMonitor f1(c);
   const Eigen::Vector3d still = Eigen::Vector3d::Zero();
-  for (int k = 0; k < 50; ++k) f1.step(Eigen::Vector3d(0, 0, 9.80665), &still);
+  for (int k = 0; k < 50; ++k) f1.step(Eigen::Vector3d(0, 0, 9.80665), &still, kT, kT);
   EXPECT_TRUE(f1.output().raw);
   const Eigen::Vector3d fast(0, 2.0, 0);
-  EXPECT_FALSE(f1.step(Eigen::Vector3d(0, 0, 9.80665), &fast).raw) << "gyro gate";
+  EXPECT_FALSE(f1.step(Eigen::Vector3d(0, 0, 9.80665), &fast, kT, kT).raw) << "gyro gate";
   // Rotated specific force with ‖a‖ = g: passes the norm test, fails the vector test.
   const Eigen::Vector3d tilted = 9.80665 * Eigen::Vector3d(0.3, 0, 1).normalized();
-  const auto& o = f1.step(tilted, &still);
+  const auto& o = f1.step(tilted, &still, kT, kT);
   EXPECT_FALSE(o.raw);
   EXPECT_GT(o.mahalanobis, c.vector_threshold);
-  // Lock-out guard: held still in the new pose for longer than `lockout`, the norm test decides.
-  c.lockout = 20;
+  // Lock-out guard: held still in the new pose for longer than `lockout_s`, the norm test decides.
+  c.lockout_s = 20 * kT;
   f1.configure(c);
-  for (int k = 0; k < 50; ++k) f1.step(Eigen::Vector3d(0, 0, 9.80665), &still);
-  for (int k = 0; k < 40; ++k) f1.step(tilted, &still);
+  for (int k = 0; k < 50; ++k) f1.step(Eigen::Vector3d(0, 0, 9.80665), &still, kT, kT);
+  for (int k = 0; k < 40; ++k) f1.step(tilted, &still, kT, kT);
   EXPECT_TRUE(f1.output().raw);
   EXPECT_EQ(f1.lockouts(), 1);
 }
 
 TEST(DriftFilter, SeedForgettingDrivesGainToIdentity) {
   DriftFilterConfig c;
-  c.period = kT;
   c.sigma_f = 0.05;
   DriftFilter f2(c);
   const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * 1e-8;
   const DriftFilter::Matrix23 e12 = Eigen::Matrix<double, 2, 3>::Identity();
   for (int k = 0; k < 200; ++k) {  // converge: P ≪ σ_f²
-    f2.predict(true, true);
+    f2.predict(true, true, kT);
     f2.update(Eigen::Vector2d(0.01, -0.02), r, e12);
   }
   const Eigen::Matrix2d p_before = f2.covariance().topLeftCorner<2, 2>();
-  f2.predict(false, true);  // γ_f = 0: P⁻ = P + Q + σ_f² I
+  f2.predict(false, true, kT);  // γ_f = 0: P⁻ = P + Q + σ_f² I
   const Eigen::Matrix2d p_pred =
       p_before + (c.q_d * kT + c.sigma_f * c.sigma_f) * Eigen::Matrix2d::Identity();
   EXPECT_TRUE((f2.covariance().topLeftCorner<2, 2>().isApprox(p_pred, 1e-12)));
@@ -157,29 +158,27 @@ TEST(DriftFilter, SeedForgettingDrivesGainToIdentity) {
 
 TEST(DriftFilter, MildForgettingScalesWithOffRunAndInflationIsBounded) {
   DriftFilterConfig c;
-  c.period = kT;
   c.forgetting = Forgetting::kMild;
   c.q_d = 1e-6;
   c.p0 = 1e-6;
   DriftFilter f2(c);
   const double p0 = f2.covariance()(0, 0);
-  for (int k = 0; k < 30; ++k) f2.predict(true, false);  // 30 samples with QRI = 0
+  for (int k = 0; k < 30; ++k) f2.predict(true, false, kT);  // 30 samples with QRI = 0
   const double before = f2.covariance()(0, 0);
   EXPECT_NEAR(before, p0 + 30 * c.q_d * kT, 1e-15);
-  f2.predict(false, true);  // Q_F = m·q_d·T·L_off with L_off = 30
+  f2.predict(false, true, kT);  // Q_F = m·q_d·T·L_off with L_off = 30
   EXPECT_NEAR(f2.covariance()(0, 0), before + c.q_d * kT + c.mild_factor * c.q_d * kT * 30, 1e-15);
   EXPECT_NEAR(f2.covariance()(1, 1), f2.covariance()(0, 0), 1e-18);
   // Seed forgetting with σ_f² ≫ p_max: the diagonal stops at p_max.
   c.forgetting = Forgetting::kSeed;
   c.p_max = 1e-3;
   f2.configure(c);
-  f2.predict(false, true);
+  f2.predict(false, true, kT);
   EXPECT_NEAR(f2.covariance()(0, 0), c.p_max, 1e-15);
 }
 
 TEST(DriftFilter, BodyBiasModeObservesTheBiasThroughChangingAttitude) {
   DriftFilterConfig c;
-  c.period = kT;
   c.state = DriftState::kBodyBias;
   DriftFilter f2(c);
   const Eigen::Vector3d bias(0.01, -0.02, 0.015);
@@ -189,7 +188,7 @@ TEST(DriftFilter, BodyBiasModeObservesTheBiasThroughChangingAttitude) {
   for (int k = 0; k < 4000; ++k) {
     const Eigen::Vector3d th(0.6 * std::sin(k * 0.003), 0.5 * std::cos(k * 0.002), 0.0);
     const auto e12 = rotation::euler_rate_rows_12<double>(th);
-    f2.predict(true, true);
+    f2.predict(true, true, kT);
     f2.update(e12 * bias + Eigen::Vector2d(noise(rng), noise(rng)), r, e12);
   }
   EXPECT_LT((f2.state() - bias).norm(), 2e-3);
@@ -198,26 +197,29 @@ TEST(DriftFilter, BodyBiasModeObservesTheBiasThroughChangingAttitude) {
 
 AngleFilterConfig angle_config(Propagation prop) {
   AngleFilterConfig c;
-  c.period = kT;
   c.propagation = prop;
   return c;
 }
 
 TEST(AngleFilter, UpdateSkippedWhenGammaThetaIsZero) {
   HybridConfig hc;
-  hc.period = kT;
   HybridOrientationEstimator est(hc);
   est.initialize(Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d::Zero());
   HybridInput in;
   in.gyro = Eigen::Vector3d(0.2, -0.1, 0.05);
   in.accel = Eigen::Vector3d(1, 2, 9);  // would move the tilt a lot if used
   in.qri = false;
+  in.stamp = 7.0;  // the first stamp: no dt yet, nothing propagates
+  EXPECT_EQ(est.step(in).dt, 0.0);
   const Eigen::Vector3d th = est.output().euler;
   const Eigen::Matrix2d p = est.output().p_theta;
+  EXPECT_TRUE(th.isApprox(Eigen::Vector3d(0.1, -0.2, 0.3), 1e-12));
+  in.stamp += kT;
   const auto& o = est.step(in);
+  EXPECT_NEAR(o.dt, kT, 1e-12);
   EXPECT_FALSE(o.gamma_theta);
   EXPECT_FALSE(o.gamma_d);
-  // Reference: pure exact propagation and P⁻ = P + T²[(EΣ_ωEᵀ)_12 + P_d + σ_fl² I].
+  // Reference: pure exact propagation and P⁻ = P + T²[(EΣ_ωEᵀ)_12 + P_d + σ_fl² I], T = dt.
   const Eigen::Quaterniond q_ref =
       rotation::propagate_attitude<double>(rotation::euler_to_quaternion<double>(th), in.gyro, kT);
   EXPECT_TRUE(o.euler.isApprox(rotation::quaternion_to_euler<double>(q_ref), 1e-12));
@@ -240,9 +242,9 @@ TEST(AngleFilter, ExactPropagationMatchesClosedFormRotationEulerDoesNot) {
   euler.initialize(th0);
   for (int k = 0; k < 100; ++k) {
     exact.predict(omega, rotation::euler_rate_matrix<double>(exact.euler()),
-                  Eigen::Matrix2d::Zero());
+                  Eigen::Matrix2d::Zero(), kT, kT * kT);
     euler.predict(omega, rotation::euler_rate_matrix<double>(euler.euler()),
-                  Eigen::Matrix2d::Zero());
+                  Eigen::Matrix2d::Zero(), kT, kT * kT);
   }
   const Eigen::Quaterniond truth =
       rotation::euler_to_quaternion<double>(th0) * rotation::quaternion_exp<double>(omega * 0.5);
@@ -257,7 +259,8 @@ TEST(AngleFilter, PitchThroughNinetyDegrees) {
   AngleFilter exact(angle_config(Propagation::kExact)), euler(angle_config(Propagation::kEuler));
   for (int k = 1; k <= 400; ++k) {  // 2 rad: past 90°
     for (AngleFilter* f : {&exact, &euler}) {
-      f->predict(omega, rotation::euler_rate_matrix<double>(f->euler()), Eigen::Matrix2d::Zero());
+      f->predict(omega, rotation::euler_rate_matrix<double>(f->euler()), Eigen::Matrix2d::Zero(),
+                 kT, kT * kT);
       const Eigen::Vector3d f_b =
           9.81 * rotation::gravity_direction<double>(Eigen::Vector3d(0, k * kT, 0));
       f->update(f_b, rotation::tilt_jacobian<double>(f->euler(), 9.81));
@@ -297,7 +300,7 @@ TEST(AngleFilter, ExactModeUpdateKeepsQuaternionAndEulerConsistent) {
   std::normal_distribution<double> n(0.0, 0.05);
   for (int k = 0; k < 500; ++k) {
     f.predict(Eigen::Vector3d(n(rng), n(rng), n(rng)) * 20.0,
-              rotation::euler_rate_matrix<double>(f.trig()), Eigen::Matrix2d::Zero());
+              rotation::euler_rate_matrix<double>(f.trig()), Eigen::Matrix2d::Zero(), kT, kT * kT);
     const Eigen::Vector2d before = f.euler().head<2>();
     const Eigen::Vector2d tilt(0.4 + n(rng), -0.3 + n(rng));
     const Eigen::Vector3d f_b =

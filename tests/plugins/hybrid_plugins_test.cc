@@ -17,6 +17,8 @@
 #include "fusegraph/foaw.hpp"
 #include "fusegraph/graph.hpp"
 #include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/math/foaw_stamped.hpp"
+#include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/rotation.hpp"
 #include "fusegraph_test_support.hpp"
 #include "hybrid_sim.hpp"
@@ -83,7 +85,7 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
   const std::string log = write_log(data), out = path("out.csv");
   test_support::HybridPipelineYaml pipeline;
   pipeline.monitor_params = "sigma_accel: 0.0147";
-  pipeline.window_params = "d: 0.0075, N: 100";
+  pipeline.window_params = "d: 0.0075, window_s: 0.5";
   pipeline.hybrid_params = "sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-6";
   const char* out_node =
       "  out: {type: csv_sink, params: {path: OUT, inputs: [euler, quaternion, drift, qri, "
@@ -108,28 +110,38 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
   ASSERT_EQ(rows.size(), data.size());
   ASSERT_EQ(header[1], "euler.roll");
 
-  // The same composition by hand: F1 → FOAW on the tilt → estimator with the window given.
+  // The same composition by hand: F1 → FOAW on the tilt → estimator with the window given, the
+  // time of all three from the stamps (one clock: every node sees the same stamps here).
   hybrid::GravityMonitorConfig mc;
-  mc.debounce = 10;
+  mc.debounce_s = 0.05;
   mc.gyro_gate = 1.5;
   hybrid::GravityMonitor f1(mc);
+  SampleClock clock(0.5);
   FoawOptions<2> fo;
   fo.band = Eigen::Vector2d::Constant(0.0075);
-  FoawRing<2> ring(101);
+  FoawRing<2> ring(501);
+  StampRing stamps(501);
   hybrid::HybridConfig hc;
   hc.drift.q_d = 1e-6;
   hybrid::HybridOrientationEstimator est(hc);
   double sq = 0.0;
   int updates = 0, count = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
-    const auto& m = f1.step(data[k].accel, &data[k].gyro);
+    clock.tick(data[k].t);
+    const auto& m = f1.step(data[k].accel, &data[k].gyro, clock.dt(), clock.median_dt());
     Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(data[k].accel);
-    if (!m.qri)
+    if (!m.qri) {
       ring.clear();
-    else
+      stamps.clear();
+    } else {
       ring.push(tilt);  // roll stays far from ±π here: no unwrapping needed
-    const auto w = foaw_estimate(ring, fo);
+      stamps.push(data[k].t, uniform_spacing(clock.dt(), clock.median_dt()));
+    }
+    fo.max_window = clock.samples_for(0.5);  // N = 100 at 200 Hz
+    fo.period = clock.median_dt();
+    const auto w = foaw_estimate(ring, stamps, fo);
     hybrid::HybridInput in;
+    in.stamp = data[k].t;
     in.gyro = data[k].gyro;
     in.accel = data[k].accel;
     in.qri = m.qri;
@@ -137,7 +149,7 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
     in.window_given = true;
     in.window = w.window;
     in.rate = w.slope;
-    in.gamma_aew = w.window >= 25 && w.slope.cwiseAbs().maxCoeff() <= 1.0;
+    in.gamma_aew = w.window >= clock.samples_for(0.125) && w.slope.cwiseAbs().maxCoeff() <= 1.0;
     const auto& o = est.step(in);
     for (int i = 0; i < 3; ++i) ASSERT_NEAR(rows[k][1 + i], o.euler(i), 1e-12) << "k=" << k;
     for (int i = 0; i < 4; ++i) ASSERT_NEAR(rows[k][4 + i], o.quaternion(i), 1e-12);
@@ -186,6 +198,7 @@ connections:
   hybrid::HybridOrientationEstimator est(hc);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     hybrid::HybridInput in;
+    in.stamp = data[k].t;
     in.gyro = data[k].gyro;
     in.accel = data[k].accel;
     if (k % 50 == 5) in.accel(1) = std::numeric_limits<double>::quiet_NaN();
@@ -329,7 +342,7 @@ TEST_F(HybridPlugins, ShippedConfigsRun) {
     // NIS exists only where F3 updated (an empty cell otherwise); every other value is finite.
     const auto column = [&](const std::string& name) {
       return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                       header.begin());
+                                      header.begin());
     };
     const std::size_t nis = column("nis"), gate = column("gamma_theta");
     for (const auto& r : rows) {

@@ -3,12 +3,18 @@
 // KalmanWorkspace for both updates, and q rebuilt from the corrected Euler angles instead of
 // rotated by a correction quaternion. The estimator's hot path (fast_math, the innovation taken
 // from the accelerometer and q without forming the predicted angles, closed-form 2×2 algebra) must
-// agree with it to rounding on a long gait run, in every mode the bench times.
+// agree with it to rounding on a long gait run, in every mode the bench times, on regular stamps
+// and on jittered stamps with 30 % of the samples dropped. The time handling is re-implemented
+// plainly too: dt = the stamp difference, T̄ = the median of the last 31 regular dts (rounded to
+// 28 significant bits by frexp), the window fits over −i·T̄ when every dt in the window is T̄ to
+// 1e-6 and over the true stamps otherwise (ALGORITHM §5.4–§5.6 with the seed's T = dt, T² = dt·T̄).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <random>
 #include <vector>
 
 #include "../../plugins/gravity_monitor/gravity_monitor.hpp"
@@ -22,6 +28,37 @@ namespace fusegraph::hybrid {
 namespace {
 
 namespace rot = fusegraph::rotation;
+
+// dt and the median dt T̄, written plainly: the median of the last 31 dts not above 1.5 T̄ (all
+// of them before T̄ exists), each rounded to 28 significant bits.
+class PlainClock {
+ public:
+  void tick(double t) {
+    dt_ = started_ ? t - last_ : 0.0;
+    last_ = t;
+    if (!started_) {
+      started_ = true;
+      return;
+    }
+    if (!window_.empty() && dt_ > 1.5 * median()) return;  // a gap: not in the median
+    int e = 0;
+    const double m = std::frexp(dt_, &e);
+    window_.push_back(std::ldexp(std::floor(std::ldexp(m, 28) + 0.5), e - 28));
+    if (window_.size() > 31) window_.pop_front();
+  }
+  double dt() const { return dt_; }
+  double median() const {
+    if (window_.empty()) return 0.0;
+    std::vector<double> v(window_.begin(), window_.end());
+    std::nth_element(v.begin(), v.begin() + (v.size() - 1) / 2, v.end());
+    return v[(v.size() - 1) / 2];
+  }
+
+ private:
+  bool started_ = false;
+  double last_ = 0.0, dt_ = 0.0;
+  std::deque<double> window_;
+};
 
 struct ReferenceOutput {
   Eigen::Quaterniond q;
@@ -51,9 +88,11 @@ class ReferenceHybrid {
     }
   }
 
-  ReferenceOutput step(const HybridInput& in) {
+  // One sample `dt` after the previous one; `tbar` = the median dt.
+  ReferenceOutput step(const HybridInput& in, double dt, double tbar) {
     const bool standard = c_.mode == HybridMode::kStandard;
-    const double t = c_.period, g = c_.angle.gravity;
+    const double t = dt, g = c_.angle.gravity;
+    tbar_ = tbar;
     const Eigen::Vector3d theta_bar = seed_euler_ ? euler_ : rot::quaternion_to_euler<double>(q_);
     const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(theta_bar);
     const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
@@ -63,7 +102,7 @@ class ReferenceHybrid {
     Eigen::Vector3d omega_corr = Eigen::Vector3d::Zero();
     Eigen::Matrix2d p_d = Eigen::Matrix2d::Zero();
     if (!standard) {
-      push_window_sample(in, e12, qri);
+      push_window_sample(in, e12, qri, dt);
       // F2 prediction with the seed forgetting (§5.4 [S]) bounded by p_max (§13.5).
       const int dim = body_ ? 3 : 2;
       for (int i = 0; i < dim; ++i) {
@@ -82,12 +121,24 @@ class ReferenceHybrid {
         // n + 1 values of e = φ_g − θ_a (c_g = 1.2/n); R_d of §5.4.
         const bool seed = c_.drift_measurement == DriftMeasurement::kSeed;
         const Eigen::Vector2d y = seed ? Eigen::Vector2d(e12 * in.gyro - in.rate) : slope(n);
-        const double c_g = seed ? 1.0 : 1.2 / n;
+        // Over the window's stamps: var(LS slope)/σ² = 1/Σ(t − t̄)², c_g = 1.2·T̄/span; with
+        // uniform spacing the closed forms of §4.2 in T̄.
+        double c_fit, c_g;
+        if (uniform(n)) {
+          c_fit = foaw_slope_variance_factor(c_.fit, n, tbar);
+          c_g = 1.2 / n;
+        } else {
+          double mean = 0.0, sxx = 0.0;
+          for (int i = 0; i <= n; ++i) mean += stamp(i) / (n + 1);
+          for (int i = 0; i <= n; ++i) sxx += (stamp(i) - mean) * (stamp(i) - mean);
+          c_fit = 1.0 / sxx;
+          c_g = 1.2 * tbar / (stamp(0) - stamp(n));
+        }
+        if (seed) c_g = 1.0;
         const Eigen::Matrix3d& sa = c_.angle.sigma_accel;
         const Eigen::Matrix3d& sw = c_.angle.sigma_gyro;
         const Eigen::Matrix2d r =
-            c_.kappa_r * (foaw_slope_variance_factor(c_.fit, n, t) * j * sa * j.transpose() +
-                          c_g * e12 * sw * e12.transpose());
+            c_.kappa_r * (c_fit * j * sa * j.transpose() + c_g * e12 * sw * e12.transpose());
         if (body_) {
           kalman::KalmanWorkspace<3, 2> ws;
           EXPECT_TRUE(ws.update(xd_, pd_, y, e12, r));
@@ -111,8 +162,14 @@ class ReferenceHybrid {
       }
       out.drift = body_ ? Eigen::Vector2d(e12 * xd_) : Eigen::Vector2d(xd_.head<2>());
     }
-    // F3 (§5.5, exact propagation §13.2).
-    const Eigen::Vector3d omega_c = in.gyro - omega_corr;
+    // F3 (§5.5, exact propagation §13.2). A step off the median dt integrates the trapezoid plus
+    // the seed's T̄/2 lead: ω̄ = (ω⁻ + ω)/2 + T̄/(2 dt)·(ω − ω⁻); the sample's own rate otherwise.
+    Eigen::Vector3d rate = in.gyro;
+    if (dt > 0.0 && std::abs(dt - tbar) > 1e-6 * tbar) {
+      rate = 0.5 * (last_gyro_ + in.gyro) + tbar / (2.0 * dt) * (in.gyro - last_gyro_);
+    }
+    last_gyro_ = in.gyro;
+    const Eigen::Vector3d omega_c = rate - omega_corr;
     Eigen::Vector3d theta;
     if (seed_euler_) {  // the seed's θ⁺ = θ + T E(θ̄) ω_c, pitch held within ±89° (§1.2)
       theta = euler_ + t * e * omega_c;
@@ -126,7 +183,7 @@ class ReferenceHybrid {
     }
     Eigen::Matrix2d q_theta = (e * c_.angle.sigma_gyro * e.transpose()).topLeftCorner<2, 2>() + p_d;
     q_theta.diagonal().array() += c_.angle.sigma_floor * c_.angle.sigma_floor;
-    p_ += t * t * q_theta;
+    p_ += dt * tbar * q_theta;
     out.gamma_theta = standard ? true : qri;
     if (out.gamma_theta) {
       const Eigen::Vector2d y = rot::tilt_from_specific_force<double>(in.accel);
@@ -154,30 +211,49 @@ class ReferenceHybrid {
  private:
   // φ_g (trapezoidal, §5.4) and the buffer of e = φ_g − θ_a over the current QRI = 1 run, newest
   // last, at most N + 1 values (§4.2 buffer rule).
-  void push_window_sample(const HybridInput& in, const Eigen::Matrix<double, 2, 3>& e12, bool qri) {
+  void push_window_sample(const HybridInput& in, const Eigen::Matrix<double, 2, 3>& e12, bool qri,
+                          double dt) {
     const Eigen::Vector2d r12 = e12 * in.gyro;
     if (!qri) {
       e_.clear();
+      t_.clear();
+      even_.clear();
       return;
     }
     Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(in.accel);
     if (e_.empty()) {
       phi_ = tilt;
     } else {
-      phi_ += 0.5 * c_.period * (r12 + last_r12_);
+      phi_ += 0.5 * dt * (r12 + last_r12_);
       tilt(0) = last_tilt_(0) + rot::wrap_angle(tilt(0) - last_tilt_(0));
     }
     last_r12_ = r12;
     last_tilt_ = tilt;
     e_.push_back(phi_ - tilt);
-    if (static_cast<int>(e_.size()) > std::max(2, c_.window_cap + 1)) e_.erase(e_.begin());
+    t_.push_back(in.stamp);
+    even_.push_back(std::abs(dt - tbar_) <= 1e-6 * tbar_);  // the dt to the previous entry
+    if (e_.size() > kCapacity) {
+      e_.erase(e_.begin());
+      t_.erase(t_.begin());
+      even_.erase(even_.begin());
+    }
   }
-  // Least-squares slope of the newest n + 1 values of e against time (−i·T for the i-th newest).
+  double stamp(int i) const { return t_[t_.size() - 1 - i]; }
+  // Every dt among the newest n + 1 entries is T̄ (to 1e-6).
+  bool uniform(int n) const {
+    for (int i = 0; i < n; ++i) {
+      if (!even_[even_.size() - 1 - i]) return false;
+    }
+    return true;
+  }
+  // Least-squares slope of the newest n + 1 values of e against time: −i·T̄ for the i-th newest
+  // when the window is uniform, the true stamps otherwise.
   Eigen::Vector2d slope(int n) const {
     Eigen::MatrixXd a(n + 1, 2);
     Eigen::MatrixXd y(n + 1, 2);
+    const bool even = uniform(n);
     for (int i = 0; i <= n; ++i) {
-      a.row(i) << 1.0, -i * c_.period;
+      a.row(i) << 1.0, even ? -i * tbar_ : stamp(i) - stamp(0);
       y.row(i) = e_[e_.size() - 1 - i].transpose();
     }
     const Eigen::MatrixXd beta = a.colPivHouseholderQr().solve(y);
@@ -192,9 +268,14 @@ class ReferenceHybrid {
   Eigen::Vector3d euler_;  // the state in the seed's Euler-angle propagation
   bool seed_euler_ = false;
   bool body_ = false;
+  static constexpr std::size_t kCapacity = 501;  // the estimator's buffer: 0.5 s at 1 kHz
   std::vector<Eigen::Vector2d> e_;
+  std::vector<double> t_;
+  std::vector<bool> even_;
+  double tbar_ = 0.0;
   Eigen::Vector2d phi_ = Eigen::Vector2d::Zero(), last_r12_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_tilt_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
 };
 
 struct Case {
@@ -204,6 +285,7 @@ struct Case {
   bool window;  // an external window drives F2
   DriftMeasurement measurement;
   Propagation propagation = Propagation::kExact;
+  bool irregular = false;  // stamps jittered ±20 % and 30 % of the samples dropped
 };
 
 class HybridReference : public ::testing::TestWithParam<Case> {};
@@ -236,12 +318,22 @@ TEST_P(HybridReference, EstimatorAgreesWithThePlainImplementation) {
   GravityMonitorConfig mc;
   mc.gyro_gate = 4.0;  // the sway peaks at ~1.8 rad/s
   GravityMonitor f1(mc);
-  int run = 0, updates = 0, drift_updates = 0;
+  PlainClock clock;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  std::bernoulli_distribution keep(0.7);
+  const double period = 1.0 / s.rate;
+  int run = 0, updates = 0, drift_updates = 0, irregular_windows = 0;
   double worst_q = 0.0, worst_p = 0.0, worst_nis = 0.0, worst_drift = 0.0;
+  std::size_t previous = 0;
   for (std::size_t i = 1; i < gait.size(); ++i) {
+    if (k.irregular && !keep(rng)) continue;
     const test::GaitSample& d = gait[i];
-    const auto& m = f1.step(d.accel, &d.gyro);
+    const double stamp = k.irregular ? d.t + period * jitter(rng) : d.t;
+    clock.tick(stamp);
+    const auto& m = f1.step(d.accel, &d.gyro, clock.dt(), clock.median());
     HybridInput in;
+    in.stamp = stamp;
     in.gyro = d.gyro;
     in.accel = d.accel;
     in.qri = m.qri;
@@ -252,10 +344,13 @@ TEST_P(HybridReference, EstimatorAgreesWithThePlainImplementation) {
       // A window that sometimes overruns the QRI run (the estimator must reject those).
       in.window = (i % 7 == 0) ? run : std::min(run - 1, 60);
       in.gamma_aew = in.window >= 25;
-      in.rate = (d.euler - gait[i - 1].euler).head<2>() / c.period;
+      in.rate = (d.euler - gait[previous].euler).head<2>() / period;
     }
+    previous = i;
     const HybridOutput& o = est.step(in);
-    const ReferenceOutput r = ref.step(in);
+    const ReferenceOutput r = ref.step(in, clock.dt(), clock.median());
+    ASSERT_EQ(o.dt, clock.dt()) << i;
+    irregular_windows += r.gamma_d && std::abs(clock.dt() - clock.median()) > 1e-3 * period;
     ASSERT_EQ(o.gamma_theta, r.gamma_theta) << i;
     ASSERT_EQ(o.gamma_d, r.gamma_d) << i;
     const Eigen::Vector4d rq = rot::to_wxyz<double>(r.q);
@@ -275,29 +370,38 @@ TEST_P(HybridReference, EstimatorAgreesWithThePlainImplementation) {
   EXPECT_LT(worst_p, 1e-10);
   EXPECT_LT(worst_nis, 1e-10);
   EXPECT_LT(worst_drift, 1e-10);
-  EXPECT_GT(updates, 2000);
+  EXPECT_GT(updates, k.irregular ? 1400 : 2000);
   if (k.window) {
-    EXPECT_GT(drift_updates, 500);
+    EXPECT_GT(drift_updates, k.irregular ? 300 : 500);
+    if (k.irregular) {
+      EXPECT_GT(irregular_windows, 100);  // the stamped fits were exercised
+    }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Modes, HybridReference,
-    ::testing::Values(Case{"HybridNoWindow", HybridMode::kHybrid, DriftState::kEulerRate, false,
-                           DriftMeasurement::kWindow},
-                      Case{"HybridSeedMeasurement", HybridMode::kHybrid, DriftState::kEulerRate,
-                           true, DriftMeasurement::kSeed},
-                      Case{"HybridWindowSlope", HybridMode::kHybrid, DriftState::kEulerRate, true,
-                           DriftMeasurement::kWindow},
-                      Case{"HybridBodyBias", HybridMode::kHybrid, DriftState::kBodyBias, true,
-                           DriftMeasurement::kWindow},
-                      Case{"Standard", HybridMode::kStandard, DriftState::kEulerRate, false,
-                           DriftMeasurement::kWindow},
-                      Case{"SeedEulerPropagation", HybridMode::kHybrid, DriftState::kEulerRate,
-                           true, DriftMeasurement::kWindow, Propagation::kEuler},
-                      Case{"StandardEulerPropagation", HybridMode::kStandard,
-                           DriftState::kEulerRate, false, DriftMeasurement::kWindow,
-                           Propagation::kEuler}),
+    ::testing::Values(
+        Case{"HybridNoWindow", HybridMode::kHybrid, DriftState::kEulerRate, false,
+             DriftMeasurement::kWindow},
+        Case{"HybridSeedMeasurement", HybridMode::kHybrid, DriftState::kEulerRate, true,
+             DriftMeasurement::kSeed},
+        Case{"HybridWindowSlope", HybridMode::kHybrid, DriftState::kEulerRate, true,
+             DriftMeasurement::kWindow},
+        Case{"HybridBodyBias", HybridMode::kHybrid, DriftState::kBodyBias, true,
+             DriftMeasurement::kWindow},
+        Case{"Standard", HybridMode::kStandard, DriftState::kEulerRate, false,
+             DriftMeasurement::kWindow},
+        Case{"SeedEulerPropagation", HybridMode::kHybrid, DriftState::kEulerRate, true,
+             DriftMeasurement::kWindow, Propagation::kEuler},
+        Case{"StandardEulerPropagation", HybridMode::kStandard, DriftState::kEulerRate, false,
+             DriftMeasurement::kWindow, Propagation::kEuler},
+        Case{"HybridWindowSlopeIrregularStamps", HybridMode::kHybrid, DriftState::kEulerRate, true,
+             DriftMeasurement::kWindow, Propagation::kExact, true},
+        Case{"HybridBodyBiasIrregularStamps", HybridMode::kHybrid, DriftState::kBodyBias, true,
+             DriftMeasurement::kWindow, Propagation::kExact, true},
+        Case{"StandardIrregularStamps", HybridMode::kStandard, DriftState::kEulerRate, false,
+             DriftMeasurement::kWindow, Propagation::kExact, true}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "../../plugins/gravity_monitor/gravity_monitor.hpp"
 #include "../../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
+#include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/rotation.hpp"
 #include "hybrid_sim.hpp"
 
@@ -26,10 +27,9 @@ struct RunResult {
 
 GravityMonitorConfig monitor_for(const GaitScenario& s) {
   GravityMonitorConfig c;
-  c.period = 1.0 / s.rate;
   c.gravity = s.gravity;
   c.sigma_norm = s.sigma_accel;
-  c.debounce = static_cast<int>(0.05 * s.rate);
+  c.debounce_s = 0.05;
   c.gyro_gate = 1.5;
   return c;
 }
@@ -37,12 +37,11 @@ GravityMonitorConfig monitor_for(const GaitScenario& s) {
 HybridConfig hybrid_for(const GaitScenario& s, HybridMode mode) {
   HybridConfig c;
   c.mode = mode;
-  c.period = 1.0 / s.rate;
   c.angle.gravity = s.gravity;
   c.angle.sigma_accel = Eigen::Matrix3d::Identity() * s.sigma_accel * s.sigma_accel;
   c.angle.sigma_gyro = Eigen::Matrix3d::Identity() * s.sigma_gyro * s.sigma_gyro;
-  c.window_cap = static_cast<int>(0.5 * s.rate);
-  c.n_min = c.window_cap / 4;
+  c.window_s = 0.5;  // N = 100 samples at 200 Hz (§5.7)
+  c.min_window_s = 0.125;
   c.drift.q_d = s.drift_q;  // the scenario's ramp needs q_d at the top of §5.7's range
   return c;
 }
@@ -50,19 +49,22 @@ HybridConfig hybrid_for(const GaitScenario& s, HybridMode mode) {
 RunResult run(const std::vector<GaitSample>& data, const GaitScenario& s, HybridConfig hc,
               bool corrupt = false) {
   GravityMonitor f1(monitor_for(s));
+  SampleClock clock;  // the monitor's time (the estimator keeps its own)
   HybridOrientationEstimator est(hc);
-  if (hc.init_rest == 0) est.initialize(data[0].euler, Eigen::Vector3d::Zero());
+  if (hc.init_rest_s == 0.0) est.initialize(data[0].euler, Eigen::Vector3d::Zero());
   RunResult r;
   double sq = 0.0, dsq = 0.0;
   int count = 0, dcount = 0, tp = 0, fp = 0, fn = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
     const GaitSample& d = data[k];
     HybridInput in;
+    in.stamp = d.t;
     in.gyro = d.gyro;
     in.accel = d.accel;
     if (corrupt && k % 97 == 0) in.accel(k % 3) = std::numeric_limits<double>::quiet_NaN();
     if (corrupt && k % 389 == 0) in.gyro(1) = std::numeric_limits<double>::infinity();
-    const auto& m = f1.step(in.accel, &in.gyro);
+    clock.tick(d.t);
+    const auto& m = f1.step(in.accel, &in.gyro, clock.dt(), clock.median_dt());
     in.qri = m.qri;
     in.gamma_f = m.gamma_f;
     const auto& o = est.step(in);
@@ -142,11 +144,13 @@ TEST(HybridScenario, NonFiniteSamplesAreCountedAndNeverPropagate) {
   const auto data = generate_gait(s);
   HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
   GravityMonitor f1(monitor_for(s));
+  SampleClock clock;
   HybridOrientationEstimator est(hc);
   est.initialize(data[0].euler, Eigen::Vector3d::Zero());
   std::int64_t bad_accel = 0, bad_gyro = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
     HybridInput in;
+    in.stamp = data[k].t;
     in.gyro = data[k].gyro;
     in.accel = data[k].accel;
     if (k % 97 == 0) {
@@ -157,7 +161,8 @@ TEST(HybridScenario, NonFiniteSamplesAreCountedAndNeverPropagate) {
       in.gyro(1) = -std::numeric_limits<double>::infinity();
       ++bad_gyro;
     }
-    const auto& m = f1.step(in.accel, &in.gyro);
+    clock.tick(data[k].t);
+    const auto& m = f1.step(in.accel, &in.gyro, clock.dt(), clock.median_dt());
     ASSERT_TRUE(std::isfinite(m.g_hat) && std::isfinite(m.s) && std::isfinite(m.innovation));
     in.qri = m.qri;
     in.gamma_f = m.gamma_f;
@@ -185,14 +190,16 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
   HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
   hc.angle.sigma_accel = Eigen::Matrix3d::Identity() * 0.0147 * 0.0147;  // §5.7 defaults
   hc.angle.sigma_gyro = Eigen::Matrix3d::Identity() * 1.75e-3 * 1.75e-3;
-  hc.init_rest = static_cast<int>(4.0 * s.rate);
+  hc.init_rest_s = 4.0;
+  const int rest_samples = static_cast<int>(4.0 * s.rate);
   HybridOrientationEstimator est(hc);
-  for (int k = 0; k < hc.init_rest; ++k) {
+  for (int k = 0; k < rest_samples; ++k) {
     HybridInput in;
+    in.stamp = data[k].t;
     in.gyro = data[k].gyro;
     in.accel = data[k].accel;
     in.qri = true;
-    EXPECT_TRUE(est.step(in).initializing || k == hc.init_rest - 1);
+    EXPECT_EQ(est.step(in).initializing, k < rest_samples - 1) << k;
   }
   EXPECT_FALSE(est.output().initializing);
   const auto& ac = est.angle_filter().config();

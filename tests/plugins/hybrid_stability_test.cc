@@ -38,8 +38,7 @@ struct McResult {
 };
 
 McResult monte_carlo(const McConfig& mc) {
-  DriftFilterConfig c;
-  c.period = 1.0;
+  DriftFilterConfig c;  // steps of dt = 1 s: Q = q_d
   c.q_d = kQd;
   c.forgetting = Forgetting::kSeed;
   c.sigma_f = std::sqrt(kFo * kQd);  // Q_F = f_o·Q_d (the stability slide's form, §5.4)
@@ -75,7 +74,7 @@ McResult monte_carlo(const McConfig& mc) {
         }
       }
       qri_prev = gamma_d;
-      f2.predict(gamma_f, gamma_d);
+      f2.predict(gamma_f, gamma_d, 1.0);
       const Mat2 p = f2.covariance().topLeftCorner<2, 2>();
       out.mean_trace[k] += p.trace() / mc.runs;
       trace_sq[k] += p.trace() * p.trace();
@@ -232,8 +231,7 @@ TEST(Stability, T4FilterConsistencyOnModelData) {
   r_l(0, 0) = std::sqrt(r(0, 0));
   r_l(1, 0) = r(1, 0) / r_l(0, 0);
   r_l(1, 1) = std::sqrt(r(1, 1) - r_l(1, 0) * r_l(1, 0));
-  DriftFilterConfig c;
-  c.period = 1.0;
+  DriftFilterConfig c;  // steps of dt = 1 s: Q = q_d
   c.q_d = kQd;
   c.sigma_f = 0.01;
   c.p0 = 1e-4;
@@ -251,7 +249,7 @@ TEST(Stability, T4FilterConsistencyOnModelData) {
       const bool gamma_f = u(rng) < lambda_f, gamma_d = u(rng) < lambda;
       x += std::sqrt(kQd) * Eigen::Vector2d(n01(rng), n01(rng));
       if (!gamma_f) x += c.sigma_f * Eigen::Vector2d(n01(rng), n01(rng));
-      f2.predict(gamma_f, true);
+      f2.predict(gamma_f, true, 1.0);
       if (gamma_d) {
         const Eigen::Vector2d y = x + r_l * Eigen::Vector2d(n01(rng), n01(rng));
         f2.update(y, r, e12);
