@@ -121,7 +121,7 @@ void BM_OrientationEkf(benchmark::State& state) {
   size_t k = 0;
   for (auto _ : state) {
     const auto& x = d[k++ % d.size()];
-    f.step(x.gyro, x.accel, true);
+    f.step(x.gyro, x.accel, true, 0.005, 0.005);
     benchmark::DoNotOptimize(f.filter().state().data());
   }
   state.SetItemsProcessed(state.iterations());
@@ -135,7 +135,8 @@ void BM_SixStateEkf(benchmark::State& state) {
   size_t k = 0;
   for (auto _ : state) {
     const auto& x = d[k++ % d.size()];
-    f.step(x.gyro, x.accel, true, Eigen::Vector2d::Zero(), true, true, state.range(0) != 0);
+    f.step(x.gyro, x.accel, true, Eigen::Vector2d::Zero(), true, true, state.range(0) != 0, 0.005,
+           0.005);
     benchmark::DoNotOptimize(f.filter().state().data());
   }
   state.SetItemsProcessed(state.iterations());

@@ -15,7 +15,7 @@ nodes:
     type: extended_kalman_filter
     # Only keys shared by both models here, so that --set ekf.model=six_state works as is.
     # Orientation-only: propagation (exact), bias_random_walk (1e-4 rad/s/√s), initial_bias.
-    params: {model: orientation, sample_rate: 200, gyro_noise: 0.00175, accel_noise: 0.0147}
+    params: {model: orientation, gyro_noise: 0.00175, accel_noise: 0.0147}
   out:
     type: csv_sink
     params:

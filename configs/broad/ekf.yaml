@@ -1,5 +1,5 @@
 # BROAD (../shared/data/broad, 285.714 Hz, scripts/experiments): configs/ekf.yaml (orientation EKF with gyro bias)
-# at BROAD's rate with BROAD's noise levels measured at rest (ALGORITHM §13.1: accelerometer 0.05 m/s²,
+# on BROAD (time from the stamps) with BROAD's noise levels measured at rest (ALGORITHM §13.1: accelerometer 0.05 m/s²,
 # gyro 1.75e-3 rad/s per sample). One parameter set for all 15 trials.
 nodes:
   imu:
@@ -13,7 +13,7 @@ nodes:
     type: extended_kalman_filter
     # Only keys shared by both models here, so that --set ekf.model=six_state works as is.
     # Orientation-only: propagation (exact), bias_random_walk (1e-4 rad/s/√s), initial_bias.
-    params: {model: orientation, sample_rate: 285.714, gyro_noise: 0.00175, accel_noise: 0.05}
+    params: {model: orientation, gyro_noise: 0.00175, accel_noise: 0.05}
   out:
     type: csv_sink
     params:

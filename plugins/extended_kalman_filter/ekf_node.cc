@@ -19,15 +19,17 @@ bool usable_accel(const InputPort<3>& a) {
 template <class Settings>
 Settings shared_settings(const Params& p) {
   Settings s;
-  s.sample_time =
-      1.0 / p.number("sample_rate", 200.0, "IMU sample rate (T = 1/rate)", Check::positive(), "Hz");
   s.gravity = p.number("gravity", 9.81, "gravity magnitude g", Check::positive(), "m/s²");
-  s.gyro_noise =
-      p.number("gyro_noise", 2e-3, "gyro white noise σ_ω per sample", Check::positive(), "rad/s");
-  s.accel_noise = p.number("accel_noise", 0.05, "accelerometer noise σ_a per sample",
-                           Check::positive(), "m/s²");
-  s.rate_floor = p.number("rate_floor", 0.0, "extra angle diffusion σ_fl (Q' angle block)",
-                          Check::nonnegative(), "rad/s");
+  s.gyro_noise = p.number("gyro_noise", 2e-3,
+                          "gyro white noise σ_ω per sample at the recording's rate (integrated as "
+                          "the density σ²·(median dt))",
+                          Check::positive(), "rad/s");
+  s.accel_noise =
+      p.number("accel_noise", 0.05, "accelerometer noise σ_a per sample at the recording's rate",
+               Check::positive(), "m/s²");
+  s.rate_floor =
+      p.number("rate_floor", 0.0, "extra angle diffusion σ_fl per sample (Q' angle block, as σ_ω)",
+               Check::nonnegative(), "rad/s");
   s.quasi_static =
       p.number("quasi_static", 0.1, "tolerated residual acceleration σ_qs (adds (σ_qs/g)² to R)",
                Check::nonnegative(), "m/s²");
@@ -85,6 +87,10 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
                   "six_state: declare flag inputs gamma_theta, gamma_d (else both on)");
     six_ = std::make_unique<SixStateEkf>(s);
   }
+  max_gap_s_ = p.number("max_gap_s", 0.5,
+                        "a longer gap between stamps is not integrated: roll and pitch are "
+                        "re-initialised from the next accelerometer sample",
+                        Check::positive(), "s");
   if (describing) six_state_ = false;
   const int m = six_state_ ? 4 : 2;
   ports.input("gyro", types::kVector3, gyro_in_, "body rate ω, rad/s");
@@ -108,6 +114,7 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
 void ExtendedKalmanFilterNode::reset() {
   if (orientation_) orientation_->reset();
   if (six_) six_->reset();
+  clock_.configure(max_gap_s_);
   last_gyro_.setZero();
   gyro_missing_ = accel_missing_ = 0;
 }
@@ -135,7 +142,13 @@ void ExtendedKalmanFilterNode::invalidate_update_outputs(double time) {
   nis_out_.invalidate(time);
 }
 
-void ExtendedKalmanFilterNode::step(const Tick& tick) {
+void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
+  // Time from the gyro port's stamps: repeated, backward or non-finite stamps are skipped
+  // (outputs as they were) and counted.
+  const SampleClock::Step tick_step = clock_.tick(gyro_in_.stamp());
+  if (!SampleClock::accepted(tick_step)) return;
+  const double dt = clock_.dt(), median = clock_.median_dt();
+  const bool long_gap = tick_step == SampleClock::Step::kLongGap;
   if (gyro_in_.valid() && gyro_in_.value().allFinite()) {
     last_gyro_ = gyro_in_.value();
   } else {
@@ -155,20 +168,22 @@ void ExtendedKalmanFilterNode::step(const Tick& tick) {
     }
     const bool g_theta = switch_inputs_ ? gamma_theta_in_.on() : true;
     const bool g_d = switch_inputs_ ? gamma_d_in_.on() : true;
-    ready = six_->step(last_gyro_, accel, accel_ok, rate, rate_ok, g_theta, g_d);
+    ready =
+        six_->step(last_gyro_, accel, accel_ok, rate, rate_ok, g_theta, g_d, dt, median, long_gap);
     updated = ready && six_->last_mask() != 0 && six_->filter().last_update_ok();
-    if (ready) publish(*six_, six_->eta(), updated, tick.time);
+    if (ready) publish(*six_, six_->eta(), updated, clock_.stamp());
   } else {
-    ready = orientation_->step(last_gyro_, accel, accel_ok);
+    ready = orientation_->step(last_gyro_, accel, accel_ok, dt, median, long_gap);
     updated = ready && orientation_->updated();
-    if (ready) publish(*orientation_, orientation_->bias(), updated, tick.time);
+    if (ready) publish(*orientation_, orientation_->bias(), updated, clock_.stamp());
   }
   if (!ready) {
-    euler_out_.invalidate(tick.time);
-    quaternion_out_.invalidate(tick.time);
-    bias_out_.invalidate(tick.time);
-    cov_out_.invalidate(tick.time);
-    invalidate_update_outputs(tick.time);
+    const double t = clock_.stamp();
+    euler_out_.invalidate(t);
+    quaternion_out_.invalidate(t);
+    bias_out_.invalidate(t);
+    cov_out_.invalidate(t);
+    invalidate_update_outputs(t);
   }
 }
 
@@ -179,6 +194,10 @@ void ExtendedKalmanFilterNode::report(Report& r) const {
   const std::int64_t refused = six_state_ ? six_->refused() : orientation_->refused();
   r.count("pitch_clamped", clamps, "pitch held at ±89° (ALGORITHM §9)");
   r.count("updates_refused", refused, "S not SPD or non-finite prediction");
+  clock_.report(r);
+  const std::int64_t reacquired =
+      six_state_ ? six_->reacquisitions() : orientation_->reacquisitions();
+  if (reacquired > 0) r.count("tilt re-acquisitions", reacquired, "after a long gap");
 }
 
 }  // namespace fusegraph::ekf

@@ -22,6 +22,10 @@
 // Outputs are invalid until the first usable accelerometer sample has initialised the filter.
 //
 // Parameters (units; defaults): see README.md and `fusegraph plugins extended_kalman_filter`.
+// Time: from the gyro port's stamps (fusegraph::SampleClock): each step integrates its own dt,
+// per-sample noise σ is integrated as the density σ²·(median dt); repeated, backward or
+// non-finite stamps are skipped and counted; a gap above max_gap_s is not integrated and roll
+// and pitch are re-initialised from the next accelerometer sample.
 // Bad input: a gyro sample that is invalid or not finite is replaced by the last good one
 // (counted: gyro_missing); an accelerometer sample that is invalid, not finite or zero is a
 // missing measurement (counted: accel_missing; predict only). Pitch is held at |θ2| ≤ 89°
@@ -32,6 +36,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
 #include "orientation_ekf.hpp"
 #include "six_state_ekf.hpp"
@@ -56,6 +61,8 @@ class ExtendedKalmanFilterNode final : public Node {
   bool tilt_rate_input_ = false, switch_inputs_ = false;
   std::unique_ptr<OrientationEkf> orientation_;
   std::unique_ptr<SixStateEkf> six_;
+  double max_gap_s_ = 0.5;  // s
+  SampleClock clock_;
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
   std::int64_t gyro_missing_ = 0, accel_missing_ = 0;
 

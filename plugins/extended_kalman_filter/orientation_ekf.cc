@@ -3,43 +3,70 @@
 namespace fusegraph::ekf {
 
 OrientationEkf::OrientationEkf(const OrientationEkfSettings& s) : s_(s) {
-  filter_.model().dt = s.sample_time;
   filter_.model().exact = s.exact_propagation;
-  input_cov_ = Eigen::Matrix3d::Identity() * s.gyro_noise * s.gyro_noise;  // U
-  additive_.setZero();                                                     // Q'  (ALGORITHM §6.3)
-  additive_.topLeftCorner<3, 3>().diagonal().setConstant(s.sample_time * s.sample_time *
-                                                         s.rate_floor * s.rate_floor);
-  additive_.bottomRightCorner<3, 3>().diagonal().setConstant(s.sample_time * s.bias_random_walk *
-                                                             s.bias_random_walk);
   reset();
 }
 
 void OrientationEkf::reset() {
   initialised_ = false;
   updated_ = false;
+  reacquire_ = false;
   pitch_clamps_ = 0;
   refused_ = 0;
+  reacquisitions_ = 0;
 }
 
-bool OrientationEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
-                          bool accel_ok) {
+void OrientationEkf::initialise(const Eigen::Vector3d& accel, double yaw,
+                                const Eigen::Vector3d& bias,
+                                const Eigen::Matrix3d& bias_covariance) {
+  // Roll and pitch from the tilt (ALGORITHM §1.3, §5.5 initialisation).
+  const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(accel);
+  Filter::StateVector x0;
+  x0 << tilt[0], rotation::clamp_pitch(tilt[1]), yaw, bias;
+  Filter::StateMatrix p0 = Filter::StateMatrix::Zero();
+  p0.diagonal().head<3>() << s_.initial_angle_std * s_.initial_angle_std,
+      s_.initial_angle_std * s_.initial_angle_std, s_.initial_yaw_std * s_.initial_yaw_std;
+  p0.bottomRightCorner<3, 3>() = bias_covariance;
+  filter_.reset(x0, p0);
+}
+
+bool OrientationEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok,
+                          double dt, double median_dt, bool long_gap) {
   updated_ = false;
   if (!initialised_) {
     if (!accel_ok) return false;
-    // Roll and pitch from the tilt, yaw 0 (ALGORITHM §1.3, §5.5 initialisation).
-    const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(accel);
-    Filter::StateVector x0;
-    x0 << tilt[0], rotation::clamp_pitch(tilt[1]), 0.0, s_.initial_bias;
-    Filter::StateMatrix p0 = Filter::StateMatrix::Zero();
-    p0.diagonal() << s_.initial_angle_std * s_.initial_angle_std,
-        s_.initial_angle_std * s_.initial_angle_std, s_.initial_yaw_std * s_.initial_yaw_std,
-        Eigen::Vector3d::Constant(s_.initial_bias_std * s_.initial_bias_std);
-    filter_.reset(x0, p0);
+    initialise(accel, 0.0, s_.initial_bias,
+               Eigen::Matrix3d::Identity() * s_.initial_bias_std * s_.initial_bias_std);
     initialised_ = true;
     return true;
   }
-  // Propagation with the gyro (x⁻ = f(x, ω), P⁻ = F_x P F_xᵀ + F_u U F_uᵀ + Q').
-  if (!filter_.predict(gyro, input_cov_, additive_)) {
+  if (long_gap) {  // seconds without samples: nothing to integrate; re-acquire the tilt
+    reacquire_ = true;
+    Filter::StateMatrix p = filter_.covariance();
+    p.bottomRightCorner<3, 3>().diagonal().array() +=
+        dt * s_.bias_random_walk * s_.bias_random_walk;
+    filter_.reset(filter_.state(), p);
+  }
+  if (reacquire_) {
+    if (!accel_ok) return true;  // hold until an accelerometer sample
+    const Filter::StateVector& x = filter_.state();
+    initialise(accel, x[2], x.tail<3>(), filter_.covariance().bottomRightCorner<3, 3>());
+    reacquire_ = false;
+    ++reacquisitions_;
+    return true;
+  }
+  if (!(dt > 0.0 && median_dt > 0.0)) return true;  // no time elapsed (first stamp)
+  // Propagation with the gyro over dt (x⁻ = f(x, ω), P⁻ = F_x P F_xᵀ + F_u U F_uᵀ + Q'), the
+  // per-sample noise as a density (see the header): U = σ_ω² T̄/dt, Q' = (dt T̄ σ_fl², dt σ_b²).
+  filter_.model().dt = dt;
+  const Eigen::Matrix3d input_cov =
+      Eigen::Matrix3d::Identity() * (s_.gyro_noise * s_.gyro_noise * median_dt / dt);
+  Filter::StateMatrix additive = Filter::StateMatrix::Zero();  // Q'  (ALGORITHM §6.3)
+  additive.topLeftCorner<3, 3>().diagonal().setConstant(dt * median_dt * s_.rate_floor *
+                                                        s_.rate_floor);
+  additive.bottomRightCorner<3, 3>().diagonal().setConstant(dt * s_.bias_random_walk *
+                                                            s_.bias_random_walk);
+  if (!filter_.predict(gyro, input_cov, additive)) {
     ++refused_;
     return true;
   }

@@ -3,12 +3,19 @@
 //
 // State x = [θ1 roll, θ2 pitch, θ3 yaw (rad), b1, b2, b3 gyro bias (rad/s)], input u = ω gyro
 // (rad/s, body), measurement y = [θ_a1, θ_a2] = tilt(f) of the accelerometer (§1.3).
-//   propagation `exact` (default, §1.2/§13.2):  q(θ⁺) = q(θ) ⊗ exp((ω − b)·T),  b⁺ = b
-//   propagation `euler` (the seed's update):    θ⁺ = θ + T·E(θ)·(ω − b),      b⁺ = b
+// Time: T = dt, the sample's own dt from the stamps; T̄ = the recording's median dt.
+//   propagation `exact` (default, §1.2/§13.2):  q(θ⁺) = q(θ) ⊗ exp((ω − b)·dt),  b⁺ = b
+//   propagation `euler` (the seed's update):    θ⁺ = θ + dt·E(θ)·(ω − b),      b⁺ = b
 //   h(x) = [θ1, θ2]
-//   Q_k = F_u U F_uᵀ + Q',  U = σ_ω² I,  Q' = diag(T²σ_fl² I₃, T σ_b² I₃)    (seed EKF slide, §6.3)
+//   Q_k = F_u U F_uᵀ + Q',  U = σ_ω² (T̄/dt) I,  Q' = diag(dt·T̄·σ_fl² I₃, dt σ_b² I₃)
+//         (seed EKF slide, §6.3). σ_ω and σ_fl are per sample at the median rate, i.e. the
+//         densities σ²·T̄: F_u U F_uᵀ ≈ dt·T̄·E σ_ω² Eᵀ grows linearly with the actual dt, and
+//         on a regular log (dt = T̄) this is the seed's T² σ² exactly.
 //   R   = J(θ̄) Σ_a J(θ̄)ᵀ + (σ_qs/g)² I,  Σ_a = σ_a² I                         (§1.3, §5.5)
 // Initialisation: roll, pitch from the first valid accelerometer sample, yaw 0, bias b0.
+// Long gap (the caller says so): not integrated; at the next valid accelerometer sample roll and
+// pitch are re-initialised from it with their initial variance (yaw kept with its initial
+// variance, the bias and its covariance kept, grown by σ_b²·dt).
 // Pitch is held inside |θ2| ≤ 89° (rotation::kMaxPitch, ALGORITHM §9): an Euler-angle state
 // cannot pass gimbal lock, so the filter clamps the pitch state there (counted) and stays finite.
 // Roll and yaw are wrapped to (−π, π]; the roll innovation is wrapped too.
@@ -60,7 +67,6 @@ struct OrientationModel {
 };
 
 struct OrientationEkfSettings {
-  double sample_time = 0.005;  // T, s
   bool exact_propagation = true;
   double gravity = 9.81;             // g, m/s²
   double gyro_noise = 2e-3;          // σ_ω per sample, rad/s
@@ -79,9 +85,12 @@ class OrientationEkf {
   using Filter = ExtendedKalmanFilter<OrientationModel>;
   explicit OrientationEkf(const OrientationEkfSettings& s = {});
 
-  /// One sample. `gyro` must be finite. `accel` is used when `accel_ok` (finite, non-zero).
-  /// Before the first usable accelerometer sample the filter is not initialised (returns false).
-  bool step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok);
+  /// One sample, `dt` (s) after the previous one (0: no propagation), `median_dt` (s) the
+  /// recording's median dt; `long_gap`: dt is a long gap (re-acquire, see above). `gyro` must be
+  /// finite. `accel` is used when `accel_ok` (finite, non-zero). Before the first usable
+  /// accelerometer sample the filter is not initialised (returns false).
+  bool step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok, double dt,
+            double median_dt, bool long_gap = false);
   void reset();
 
   bool initialised() const { return initialised_; }
@@ -95,14 +104,15 @@ class OrientationEkf {
   bool updated() const { return updated_; }
   std::int64_t pitch_clamps() const { return pitch_clamps_; }
   std::int64_t refused() const { return refused_; }
+  std::int64_t reacquisitions() const { return reacquisitions_; }
 
  private:
+  void initialise(const Eigen::Vector3d& accel, double yaw, const Eigen::Vector3d& bias,
+                  const Eigen::Matrix3d& bias_covariance);
   OrientationEkfSettings s_;
   Filter filter_;
-  Eigen::Matrix3d input_cov_;
-  Eigen::Matrix<double, 6, 6> additive_;
-  bool initialised_ = false, updated_ = false;
-  std::int64_t pitch_clamps_ = 0, refused_ = 0;
+  bool initialised_ = false, updated_ = false, reacquire_ = false;
+  std::int64_t pitch_clamps_ = 0, refused_ = 0, reacquisitions_ = 0;
 };
 
 }  // namespace fusegraph::ekf

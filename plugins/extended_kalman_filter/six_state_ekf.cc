@@ -4,52 +4,77 @@
 
 namespace fusegraph::ekf {
 
-SixStateEkf::SixStateEkf(const SixStateEkfSettings& s) : s_(s) {
-  filter_.model().dt = s.sample_time;
-  for (int j = 0; j < 3; ++j) {
-    phi_[j] = std::exp(-s.sample_time / s.tau[j]);  // ALGORITHM §6.2 (recommended φ_j)
-    a_[j] = -phi_[j];                               // seed AR convention: ε⁺ = −a ε + ξ
-  }
-  reset();
-}
+SixStateEkf::SixStateEkf(const SixStateEkfSettings& s) : s_(s) { reset(); }
 
 void SixStateEkf::reset() {
   initialised_ = false;
+  reacquire_ = false;
+  phi_dt_ = 0.0;
   mask_ = 0;
   pitch_clamps_ = 0;
   refused_ = 0;
+  reacquisitions_ = 0;
+}
+
+void SixStateEkf::initialise(const Eigen::Vector3d& accel, double yaw, const Eigen::Vector3d& eta,
+                             const Eigen::Matrix3d& eta_covariance) {
+  const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(accel);
+  Filter::StateVector x0;
+  x0 << tilt[0], rotation::clamp_pitch(tilt[1]), yaw, eta;
+  Filter::StateMatrix p0 = Filter::StateMatrix::Zero();
+  const double a2 = s_.initial_angle_std * s_.initial_angle_std;
+  p0.diagonal().head<3>() << a2, a2, s_.initial_yaw_std * s_.initial_yaw_std;
+  p0.bottomRightCorner<3, 3>() = eta_covariance;
+  filter_.reset(x0, p0);
 }
 
 bool SixStateEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok,
                        const Eigen::Vector2d& tilt_rate, bool tilt_rate_ok, bool gamma_theta,
-                       bool gamma_d) {
+                       bool gamma_d, double dt, double median_dt, bool long_gap) {
   mask_ = 0;
   if (!initialised_) {
     if (!accel_ok) return false;
-    const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(accel);
-    Filter::StateVector x0;
-    x0 << tilt[0], rotation::clamp_pitch(tilt[1]), 0.0, Eigen::Vector3d::Zero();
-    Filter::StateMatrix p0 = Filter::StateMatrix::Zero();
-    const double a2 = s_.initial_angle_std * s_.initial_angle_std;
-    p0.diagonal() << a2, a2, s_.initial_yaw_std * s_.initial_yaw_std,
-        Eigen::Vector3d::Constant(s_.initial_eta_std * s_.initial_eta_std);
-    filter_.reset(x0, p0);
+    initialise(accel, 0.0, Eigen::Vector3d::Zero(),
+               Eigen::Matrix3d::Identity() * s_.initial_eta_std * s_.initial_eta_std);
     initialised_ = true;
     return true;
+  }
+  if (long_gap) reacquire_ = true;  // seconds without samples: nothing to integrate
+  if (reacquire_) {
+    if (!accel_ok) return true;
+    const Filter::StateVector& x = filter_.state();
+    initialise(accel, x[2], x.tail<3>(), filter_.covariance().bottomRightCorner<3, 3>());
+    reacquire_ = false;
+    ++reacquisitions_;
+    return true;
+  }
+  if (!(dt > 0.0 && median_dt > 0.0)) return true;  // no time elapsed (first stamp)
+  // φ_j = exp(−dt/τ_j), ALGORITHM §6.2 (recommended φ_j), exact for any dt; kept while dt stays
+  // within 1e-9 of the dt it was computed for (the stamps of a regular log differ in their last
+  // bits; exp(−dt/τ) changes by less than 1e-9·dt/τ then).
+  if (std::abs(dt - phi_dt_) > 1e-9 * dt) {
+    for (int j = 0; j < 3; ++j) {
+      phi_[j] = std::exp(-dt / s_.tau[j]);
+      a_[j] = -phi_[j];  // seed AR convention: ε⁺ = −a ε + ξ
+    }
+    phi_dt_ = dt;
   }
   // Linearisation point θ̄ = the latest a-posteriori estimate (ALGORITHM §1.1).
   const Eigen::Vector3d theta_bar = filter_.state().head<3>();
   SixStateModel& m = filter_.model();
   m.e_bar = rotation::euler_rate_matrix<double>(theta_bar);
   m.a_eta = eta_transition(theta_bar, a_);  // A_ηp = −E D_a E⁻¹ (§6.2)
-  // Q' = blockdiag(T² σ_fl² I, E diag(σ_η² (1 − φ²)) Eᵀ); F_u U F_uᵀ adds T² E Σ_ω Eᵀ (§6.3).
+  // Q' = blockdiag(dt T̄ σ_fl² I, E diag(σ_η² (1 − φ²)) Eᵀ); F_u U F_uᵀ adds dt T̄ E Σ_ω Eᵀ
+  // (§6.3; dt T̄ = T² on a regular log).
+  m.dt = dt;
   Filter::StateMatrix q_add = Filter::StateMatrix::Zero();
-  const double t = s_.sample_time;
-  q_add.topLeftCorner<3, 3>().diagonal().setConstant(t * t * s_.rate_floor * s_.rate_floor);
+  q_add.topLeftCorner<3, 3>().diagonal().setConstant(dt * median_dt * s_.rate_floor *
+                                                     s_.rate_floor);
   const Eigen::Vector3d drive =
       (s_.eta_std * s_.eta_std) * (Eigen::Vector3d::Ones() - phi_.cwiseProduct(phi_));
   q_add.bottomRightCorner<3, 3>() = m.e_bar * drive.asDiagonal() * m.e_bar.transpose();
-  const Eigen::Matrix3d u_cov = Eigen::Matrix3d::Identity() * s_.gyro_noise * s_.gyro_noise;
+  const Eigen::Matrix3d u_cov =
+      Eigen::Matrix3d::Identity() * (s_.gyro_noise * s_.gyro_noise * median_dt / dt);
   if (!filter_.predict(gyro, u_cov, q_add)) {
     ++refused_;
     return true;

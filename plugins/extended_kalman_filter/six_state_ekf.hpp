@@ -4,17 +4,23 @@
 // Euler rate = E(θ̄)·ω + η, §6.2 sign convention); input u = ω (rad/s); measurement
 // z = [θ_a1, θ_a2, θ̇_a1, θ̇_a2] (accelerometer tilt §1.3 and its rate, e.g. from FOAW §4.2).
 // θ̄ = the latest a-posteriori estimate (§1.1), frozen during one step, so that
+// Time: T = dt, the sample's own dt from the stamps; T̄ = the recording's median dt.
 //   f(x, u) = [θ + T·η + T·E(θ̄)·u ;  A_ηp·η]        ⇒  F_x = Φ = [I  T·I; 0  A_ηp],
 //                                                       F_u = Γ_u = [T·E(θ̄); 0]        (§6.2)
 //   h(x)    = [θ1, θ2, η1 + (E_12(θ̄)u)_1, η2 + (E_12(θ̄)u)_2]   (H and D_u of §6.2)
 //   A_ηp    = −E(θ̄)·D_a·E(θ̄)⁻¹, D_a = diag((a_1x + a_2x)/2, a_1y, a_2y), computed numerically
 //             (the seed's printed matrix has a sign error in entry (2,3), §6.2/§10.4);
-//             a_j = −exp(−T/τ_j) (AR-polynomial sign convention, §6.2).
-//   Q_k     = F_u U F_uᵀ + Q' = blockdiag(T² E Σ_ω Eᵀ + T²σ_fl² I,  E diag(σ_η²(1 − φ_j²)) Eᵀ)
-//             with φ_j = exp(−T/τ_j) (§6.3 with correction (1)); U = σ_ω² I.
+//             a_j = −exp(−T/τ_j) (AR-polynomial sign convention, §6.2), exact for any dt
+//             (computed once for the median dt, per step for other dts).
+//   Q_k     = F_u U F_uᵀ + Q' = blockdiag(dt T̄ E Σ_ω Eᵀ + dt T̄ σ_fl² I,  E diag(σ_η²(1 − φ_j²)) Eᵀ)
+//             with φ_j = exp(−T/τ_j) (§6.3 with correction (1)); U = σ_ω² (T̄/dt) I: σ_ω, σ_fl
+//             per sample at the median rate, as densities σ²·T̄ (the seed's T² on a regular log).
 //   R       = blockdiag(J Σ_a Jᵀ + (σ_qs/g)² I,  σ_θ̇² I)  (rows 3–4: simplified, no cross term).
 // Rows 1–2 are gated by γ_θ, rows 3–4 by γ_d (row-switched Joseph update, §6.2, §4.1).
 // Pitch is held inside |θ2| ≤ 89° (ALGORITHM §9), roll and yaw wrapped, as in orientation_ekf.
+// Long gap (the caller says so): not integrated; at the next valid accelerometer sample roll and
+// pitch are re-initialised from it with their initial variance (yaw kept, its initial variance;
+// η and its covariance kept).
 #pragma once
 
 #include <Eigen/Core>
@@ -67,7 +73,6 @@ struct SixStateModel {
 };
 
 struct SixStateEkfSettings {
-  double sample_time = 0.005;                              // T, s
   double gravity = 9.81;                                   // m/s²
   double gyro_noise = 2e-3;                                // σ_ω per sample, rad/s
   double accel_noise = 0.05;                               // σ_a per sample, m/s²
@@ -87,9 +92,12 @@ class SixStateEkf {
   using RowMask = Filter::RowMask;
   explicit SixStateEkf(const SixStateEkfSettings& s = {});
 
-  /// One sample; `tilt_rate_ok`, `gamma_theta`, `gamma_d` gate the measurement rows.
+  /// One sample, `dt` (s) after the previous one (0: no propagation), `median_dt` (s) the
+  /// recording's median dt, `long_gap` as in OrientationEkf; `tilt_rate_ok`, `gamma_theta`,
+  /// `gamma_d` gate the measurement rows.
   bool step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok,
-            const Eigen::Vector2d& tilt_rate, bool tilt_rate_ok, bool gamma_theta, bool gamma_d);
+            const Eigen::Vector2d& tilt_rate, bool tilt_rate_ok, bool gamma_theta, bool gamma_d,
+            double dt, double median_dt, bool long_gap = false);
   void reset();
 
   bool initialised() const { return initialised_; }
@@ -102,15 +110,19 @@ class SixStateEkf {
   RowMask last_mask() const { return mask_; }
   std::int64_t pitch_clamps() const { return pitch_clamps_; }
   std::int64_t refused() const { return refused_; }
+  std::int64_t reacquisitions() const { return reacquisitions_; }
 
  private:
+  void initialise(const Eigen::Vector3d& accel, double yaw, const Eigen::Vector3d& eta,
+                  const Eigen::Matrix3d& eta_covariance);
   SixStateEkfSettings s_;
   Filter filter_;
-  Eigen::Vector3d a_;    // a_j = −φ_j
-  Eigen::Vector3d phi_;  // φ_j = exp(−T/τ_j)
-  bool initialised_ = false;
+  double phi_dt_ = 0.0;                            // the dt that a_, phi_ are for
+  Eigen::Vector3d a_ = Eigen::Vector3d::Zero();    // a_j = −φ_j
+  Eigen::Vector3d phi_ = Eigen::Vector3d::Zero();  // φ_j = exp(−T/τ_j)
+  bool initialised_ = false, reacquire_ = false;
   RowMask mask_ = 0;
-  std::int64_t pitch_clamps_ = 0, refused_ = 0;
+  std::int64_t pitch_clamps_ = 0, refused_ = 0, reacquisitions_ = 0;
 };
 
 }  // namespace fusegraph::ekf

@@ -164,12 +164,11 @@ TEST(OrientationEkf, TracksTiltAndLearnsGyroBias) {
   const Eigen::Vector3d bias(0.02, -0.015, 0.01);
   const Truth t = simulate(12000, dt, bias);
   ekf::OrientationEkfSettings s;
-  s.sample_time = dt;
   OrientationEkf f(s);
   double sq = 0;
   int count = 0;
   for (size_t k = 0; k < t.gyro.size(); ++k) {
-    f.step(t.gyro[k], t.accel[k], true);
+    f.step(t.gyro[k], t.accel[k], true, dt, dt);
     ASSERT_TRUE(f.filter().state().allFinite());
     if (k > 6000) {
       sq += tilt_error2(f.euler(), t.euler[k]);
@@ -185,15 +184,17 @@ TEST(OrientationEkf, TracksTiltAndLearnsGyroBias) {
 
 TEST(OrientationEkf, PitchThroughNinetyDegreesIsHeldAt89) {
   const double dt = 0.005;
-  OrientationEkf f(ekf::OrientationEkfSettings{.sample_time = dt});
-  ASSERT_TRUE(f.step(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, kG), true));
+  OrientationEkf f(ekf::OrientationEkfSettings{});
+  ASSERT_TRUE(f.step(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, kG), true, 0.0, 0.0));
   // Pitch up at 1 rad/s for 2 s (to ~115°), accelerometer unavailable.
-  for (int k = 0; k < 400; ++k) f.step(Eigen::Vector3d(0, 1.0, 0), Eigen::Vector3d::Zero(), false);
+  for (int k = 0; k < 400; ++k) {
+    f.step(Eigen::Vector3d(0, 1.0, 0), Eigen::Vector3d::Zero(), false, dt, dt);
+  }
   EXPECT_NEAR(f.euler()[1], rotation::kMaxPitch, 1e-12);
   EXPECT_GT(f.pitch_clamps(), 0);
   EXPECT_TRUE(f.filter().covariance().allFinite());
   // Then a measurement at exactly 90° keeps everything finite.
-  f.step(Eigen::Vector3d::Zero(), Eigen::Vector3d(-kG, 0, 0), true);
+  f.step(Eigen::Vector3d::Zero(), Eigen::Vector3d(-kG, 0, 0), true, dt, dt);
   EXPECT_TRUE(f.filter().state().allFinite());
   EXPECT_TRUE(f.filter().covariance().allFinite());
   EXPECT_LE(std::abs(f.euler()[1]), rotation::kMaxPitch);
@@ -203,13 +204,12 @@ TEST(SixStateEkf, TracksTiltWithRowSwitching) {
   const double dt = 0.005;
   const Truth t = simulate(8000, dt, Eigen::Vector3d(0.01, -0.01, 0.0), 0.3);
   ekf::SixStateEkfSettings s;
-  s.sample_time = dt;
   SixStateEkf f(s);
   double sq = 0;
   int count = 0;
   for (size_t k = 0; k < t.gyro.size(); ++k) {
     const bool theta_on = (k / 200) % 2 == 0;  // γ_θ off half of the time
-    f.step(t.gyro[k], t.accel[k], true, Eigen::Vector2d::Zero(), false, theta_on, false);
+    f.step(t.gyro[k], t.accel[k], true, Eigen::Vector2d::Zero(), false, theta_on, false, dt, dt);
     EXPECT_EQ(f.last_mask(), k == 0 ? 0u : (theta_on ? 0b0011u : 0u));
     ASSERT_TRUE(f.filter().state().allFinite());
     if (k > 4000) {
@@ -251,7 +251,7 @@ TEST_F(EkfNodeTest, GraphRunCountsNaNInputsAndNeverEmitsNaN) {
         "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
         "  ekf: {type: extended_kalman_filter, params: {model: " +
         model +
-        ", sample_rate: 200}}\n"
+        "}}\n"
         "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, quaternion, nis]}}\n"
         "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, ekf.euler -> out.euler,\n"
         "  ekf.quaternion -> out.quaternion, ekf.nis -> out.nis]\n";

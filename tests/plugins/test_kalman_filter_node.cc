@@ -123,7 +123,7 @@ TEST_F(KalmanFilterNodeTest, MatchesTextbookFilterForBothInputTimings) {
 }
 
 TEST_F(KalmanFilterNodeTest, ContinuousFormIsDiscretisedExactly) {
-  // Double integrator, T = 0.1, Q_c = diag(0, q): Φ = [1 T; 0 1], Γ = [T²/2; T],
+  // Double integrator, T = 0.1 (from the stamps), Q_c = diag(0, q): Φ = [1 T; 0 1], Γ = [T²/2; T],
   // Q = q [T³/3 T²/2; T²/2 T]. With no measurement the covariance after one step is Φ P0 Φᵀ + Q.
   file("in.csv", "t,u,y1,y2\n0,1.0,,\n0.1,2.0,,\n0.2,0.0,,\n");
   const std::string yaml =
@@ -131,7 +131,7 @@ TEST_F(KalmanFilterNodeTest, ContinuousFormIsDiscretisedExactly) {
       "  src: {type: csv_source, params: {path: in.csv, outputs: {u: {type: 'vector<1>', "
       "columns: [u]}, y: {type: 'vector<1>', columns: [y1]}}}}\n"
       "  kf: {type: kalman_filter, params: {form: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]],\n"
-      "       C: [[1, 0]], sample_time: 0.1, Qc: [[0, 0], [0, 2.0]], R: [[1.0]], x0: [0, 0],\n"
+      "       C: [[1, 0]], Qc: [[0, 0], [0, 2.0]], R: [[1.0]], x0: [0, 0],\n"
       "       P0: [[1, 0], [0, 1]]}}\n"
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
       "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
