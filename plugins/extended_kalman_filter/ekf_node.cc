@@ -69,9 +69,9 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
   if (six_state_ || describing) {
     SixStateEkfSettings s = shared_settings<SixStateEkfSettings>(p);
     const std::vector<double> tau = p.numbers(
-        "tau", {100.0}, "six_state: gyro error time constants τ (1 or 3 values); a = −exp(−T/τ)",
+        "tau_s", {100.0}, "six_state: gyro error time constants τ (1 or 3 values); a = −exp(−dt/τ)",
         Check::positive(), "s");
-    if (tau.size() != 1 && tau.size() != 3) p.fail("tau", "expected 1 or 3 numbers");
+    if (tau.size() != 1 && tau.size() != 3) p.fail("tau_s", "expected 1 or 3 numbers");
     s.tau = tau.size() == 1 ? Eigen::Vector3d::Constant(tau[0])
                             : Eigen::Vector3d(tau[0], tau[1], tau[2]);
     s.eta_std = p.number("eta_std", 0.01, "six_state: stationary std of the gyro error η",

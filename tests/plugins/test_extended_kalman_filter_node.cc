@@ -287,13 +287,13 @@ TEST_F(EkfNodeTest, UnknownModelIsAConfigError) {
       "nodes:\n"
       "  imu: {type: csv_source, params: {path: imu.csv, outputs: {gyro: {type: vector3, "
       "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
-      "  ekf: {type: extended_kalman_filter, params: {model: orientation, tau: [1, 2]}}\n"
+      "  ekf: {type: extended_kalman_filter, params: {model: orientation, tau_s: [1, 2]}}\n"
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel]\n";
   try {
     build_graph(tau, dir_.string());
     ADD_FAILURE() << "six_state key accepted by the orientation model";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("tau"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tau_s"), std::string::npos) << e.what();
   }
 }
 
