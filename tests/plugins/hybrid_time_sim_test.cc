@@ -280,6 +280,11 @@ class BroadDropped : public ::testing::Test {
 };
 
 TEST_F(BroadDropped, ThirtyPercentDroppedRowsStayNearTheWholeTrialFigure) {
+#if defined(__SANITIZE_ADDRESS__)
+  // 30 runs over 1.2 M rows: ~12 s in Release, minutes under ASan; the sanitizer build checks the
+  // same code on the simulated walks above.
+  GTEST_SKIP() << "BROAD figures are measured in the Release build";
+#endif
   const fs::path dir = fs::path(FUSEGRAPH_SHARED_DATA_DIR) / "broad";
   if (!fs::exists(dir)) GTEST_SKIP() << "no BROAD data in " << dir;
   std::vector<fs::path> trials;
