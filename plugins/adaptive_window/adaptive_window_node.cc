@@ -22,11 +22,12 @@ void AdaptiveWindowNode::configure(const Params& p, Ports& ports) {
   options_.band = Eigen::Vector2d::Constant(p.number(
       "d", 7.5e-3, "uncertainty band d ≈ 5σ_θ (ALGORITHM §4.2)", Check::positive(), "rad"));
   window_s_ = p.number("window_s", 0.5,
-                       "window cap N as a duration (§5.7: 0.5 s); N = window_s / median dt samples",
+                       "window cap as a duration (§5.7: 0.5 s): at most N = window_s / median dt "
+                       "samples, spanning at most window_s",
                        Check::range(1e-6, 1000.0), "s");
   min_window_s_ = p.number("min_window_s", window_s_ / 4,
-                           "γ_aew needs n ≥ n_min = min_window_s / median dt samples (default "
-                           "window_s / 4)",
+                           "γ_aew needs a window spanning this long (default window_s / 4: the "
+                           "seed's n_min = N/4)",
                            Check::positive(), "s");
   omega_max_ = p.number("omega_max", 1.0, "γ_aew needs |θ̇_aw| ≤ ω_max", Check::positive(), "rad/s");
   init_rest_s_ =

@@ -106,15 +106,16 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
   c.fit = p.text("fit", "best", "FOAW fit of the drift window", {"end", "best"}) == "end"
               ? FoawFit::kEnd
               : FoawFit::kBest;
-  c.window_s = p.number("window_s", 0.5,
-                        "FOAW window cap N as a duration (§5.7: 0.5 s); N = window_s / median dt "
-                        "samples",
-                        Check::range(1e-6, 1000.0), "s");
+  c.window_s =
+      p.number("window_s", 0.5,
+               "FOAW window cap as a duration (§5.7: 0.5 s): at most N = window_s / median "
+               "dt samples, spanning at most window_s",
+               Check::range(1e-6, 1000.0), "s");
   c.band =
       p.number("d", 0.0, "internal FOAW band (0 = 5σ_θ from Σ_a)", Check::nonnegative(), "rad");
   c.min_window_s = p.number("min_window_s", c.window_s / 4,
-                            "internal FOAW γ_aew: n ≥ n_min = min_window_s / median dt samples "
-                            "(default window_s / 4)",
+                            "internal FOAW γ_aew needs a window spanning this long (default "
+                            "window_s / 4: the seed's n_min = N/4)",
                             Check::positive(), "s");
   c.omega_max =
       p.number("omega_max", 1.0, "internal FOAW γ_aew: |θ̇_aw| ≤ ω_max", Check::positive(), "rad/s");

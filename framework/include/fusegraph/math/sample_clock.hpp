@@ -90,46 +90,17 @@ class SampleClock {
 
   /// Classifies `stamp` (s) and, if accepted, makes it the clock's current stamp.
   Step tick(double stamp) {
-    if (!std::isfinite(stamp)) {
-      ++non_finite_;
-      return last_ = Step::kNonFinite;
-    }
-    if (!have_stamp_) {
-      have_stamp_ = true;
-      stamp_ = stamp;
-      dt_ = 0.0;
-      ++accepted_;
-      return last_ = Step::kFirst;
-    }
+    // The common case first: a regular dt (a NaN stamp fails every comparison).
     const double dt = stamp - stamp_;
-    if (dt == 0.0) {
-      ++repeated_;
-      return last_ = Step::kRepeated;
+    if (have_stamp_ && dt > 0.0 && dt <= regular_max_) {
+      stamp_ = stamp;
+      dt_ = dt;
+      ++accepted_;
+      consecutive_gaps_ = 0;
+      push_median(dt);
+      return last_ = Step::kRegular;
     }
-    if (dt < 0.0) {
-      ++backward_;
-      return last_ = Step::kBackward;
-    }
-    stamp_ = stamp;
-    dt_ = dt;
-    ++accepted_;
-    if (dt > max_gap_) {
-      ++long_gaps_;
-      if (count_ > 0) missing_ += estimated_missing(dt);
-      return last_ = Step::kLongGap;
-    }
-    if (count_ > 0 && dt > gap_ratio_ * median()) {
-      ++gaps_;
-      missing_ += estimated_missing(dt);
-      if (++consecutive_gaps_ >= kRestartGaps) {  // the rate itself has dropped
-        clear_median();
-        push_median(dt);
-      }
-      return last_ = Step::kGap;
-    }
-    consecutive_gaps_ = 0;
-    push_median(dt);
-    return last_ = Step::kRegular;
+    return classify(stamp);
   }
 
   /// The value a dt has inside the median window: rounded to 28 significant bits (relative
@@ -201,10 +172,55 @@ class SampleClock {
 
  private:
   double median() const { return sorted_[(count_ - 1) / 2]; }
+  // The largest regular dt: the gap threshold, never above max_gap_s (before any median:
+  // max_gap_s).
+  void update_regular_max() {
+    regular_max_ = count_ > 0 ? std::min(max_gap_, gap_ratio_ * median()) : max_gap_;
+  }
+  // Every stamp that is not regular (tick() took the common case already).
+  Step classify(double stamp) {
+    if (!std::isfinite(stamp)) {
+      ++non_finite_;
+      return last_ = Step::kNonFinite;
+    }
+    if (!have_stamp_) {
+      have_stamp_ = true;
+      stamp_ = stamp;
+      dt_ = 0.0;
+      ++accepted_;
+      return last_ = Step::kFirst;
+    }
+    const double dt = stamp - stamp_;
+    if (dt == 0.0) {
+      ++repeated_;
+      return last_ = Step::kRepeated;
+    }
+    if (dt < 0.0) {
+      ++backward_;
+      return last_ = Step::kBackward;
+    }
+    stamp_ = stamp;
+    dt_ = dt;
+    ++accepted_;
+    if (dt > max_gap_) {
+      ++long_gaps_;
+      if (count_ > 0) missing_ += estimated_missing(dt);
+      return last_ = Step::kLongGap;
+    }
+    // dt > gap_ratio · median here (and a median exists: regular_max_ = max_gap_ without one).
+    ++gaps_;
+    missing_ += estimated_missing(dt);
+    if (++consecutive_gaps_ >= kRestartGaps) {  // the rate itself has dropped
+      clear_median();
+      push_median(dt);
+    }
+    return last_ = Step::kGap;
+  }
   void clear_median() {
     count_ = head_ = 0;
     consecutive_gaps_ = 0;
     std::fill(sorted_, sorted_ + kWindow, HUGE_VAL);
+    update_regular_max();
   }
   std::int64_t estimated_missing(double dt) const {
     const double n = std::round(dt / median()) - 1.0;
@@ -231,6 +247,7 @@ class SampleClock {
       ring_[head_] = dt;
       head_ = head_ + 1 == kWindow ? 0 : head_ + 1;
       ++count_;
+      update_regular_max();
       return;
     }
     const double old = ring_[head_];
@@ -246,6 +263,7 @@ class SampleClock {
       std::copy_backward(sorted_ + to, sorted_ + from, sorted_ + from + 1);
       sorted_[to] = dt;
     }
+    update_regular_max();
   }
 
   double max_gap_ = kDefaultMaxGap;
@@ -257,6 +275,7 @@ class SampleClock {
   double ring_[kWindow] = {};    // regular dts in arrival order (head_ = the oldest when full)
   double sorted_[kWindow] = {};  // the same values, ascending (first count_ entries), then +∞
   int count_ = 0, head_ = 0;
+  double regular_max_ = kDefaultMaxGap;  // dt ≤ this is regular (see update_regular_max)
   int consecutive_gaps_ = 0;
   std::int64_t accepted_ = 0, gaps_ = 0, long_gaps_ = 0, repeated_ = 0, backward_ = 0,
                non_finite_ = 0, missing_ = 0;
