@@ -132,4 +132,3 @@ std::string summary_table(const std::vector<LogOutcome>& outcomes) {
 }
 
 }  // namespace fusegraph::calib
-

@@ -329,7 +329,7 @@ TEST_F(HybridPlugins, ShippedConfigsRun) {
     // NIS exists only where F3 updated (an empty cell otherwise); every other value is finite.
     const auto column = [&](const std::string& name) {
       return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                       header.begin());
+                                      header.begin());
     };
     const std::size_t nis = column("nis"), gate = column("gamma_theta");
     for (const auto& r : rows) {
