@@ -13,8 +13,8 @@
 #include "../plugins/gravity_monitor/gravity_monitor.hpp"
 #include "../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
 #include "../tests/plugins/hybrid_sim.hpp"
-#include "fusegraph/foaw.hpp"
 #include "fusegraph/graph.hpp"
+#include "fusegraph/math/foaw.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph_bench_support.hpp"
 

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "fusegraph/graph.hpp"
-#include "fusegraph/kalman.hpp"
+#include "fusegraph/math/kalman.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph/registry.hpp"
-#include "fusegraph/rotation.hpp"
 #include "fusegraph_bench_support.hpp"
 #include "orientation_ekf.hpp"
 #include "six_state_ekf.hpp"

@@ -1,3 +1,5 @@
+add_subdirectory(math)
+
 configure_file(include/fusegraph/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/fusegraph/version.hpp @ONLY)
 

@@ -1,7 +1,7 @@
 #include "complementary_filter.hpp"
 
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/plugin.hpp"
-#include "fusegraph/rotation.hpp"
 
 namespace example {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "fusegraph/fast_math.hpp"
+#include "fusegraph/math/fast_math.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/plugin.hpp"
-#include "fusegraph/rotation.hpp"
 
 namespace fusegraph::hybrid {
 

@@ -1,5 +1,5 @@
 // Node `adaptive_window`: the FOAW velocity estimator of ALGORITHM §4.2 on the accelerometer tilt,
-// with the validity switch γ_aew (§4.2, §5.2). Math: fusegraph/foaw.hpp (O(N) per sample).
+// with the validity switch γ_aew (§4.2, §5.2). Math: fusegraph/math/foaw.hpp (O(N) per sample).
 //
 // Inputs:   accel  vector3    m/s² (param input: accel, default) — tilt θ_a from §1.3
 //        or tilt   vector<2>  rad, [θ_a1, θ_a2] (param input: tilt)
@@ -13,9 +13,9 @@
 
 #include <cstdint>
 
-#include "fusegraph/foaw.hpp"
+#include "fusegraph/math/foaw.hpp"
+#include "fusegraph/math/rest_statistics.hpp"
 #include "fusegraph/node.hpp"
-#include "fusegraph/rest_statistics.hpp"
 
 namespace fusegraph::hybrid {
 

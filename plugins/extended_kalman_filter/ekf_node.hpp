@@ -1,5 +1,5 @@
 // extended_kalman_filter: orientation from gyro + accelerometer with an EKF whose Jacobians come
-// from ceres::Jet (framework/include/fusegraph/extended_kalman_filter.hpp). Two models:
+// from ceres::Jet (framework/math/include/fusegraph/math/extended_kalman_filter.hpp). Two models:
 //   model: orientation  roll, pitch, yaw + 3 gyro biases; gyro drives the prediction, the
 //                       accelerometer tilt is the measurement, always on (the seed's "standard"
 //                       filter; orientation_ekf.hpp, ALGORITHM §1, §5.5, §13)

@@ -20,8 +20,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "fusegraph/extended_kalman_filter.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/extended_kalman_filter.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::ekf {
 

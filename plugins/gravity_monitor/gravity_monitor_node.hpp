@@ -15,8 +15,8 @@
 
 #include <cstdint>
 
+#include "fusegraph/math/rest_statistics.hpp"
 #include "fusegraph/node.hpp"
-#include "fusegraph/rest_statistics.hpp"
 #include "gravity_monitor.hpp"
 
 namespace fusegraph::hybrid {

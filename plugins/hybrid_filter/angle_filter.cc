@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <numbers>
 
-#include "fusegraph/fast_math.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/fast_math.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::hybrid {
 

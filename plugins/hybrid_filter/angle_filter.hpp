@@ -24,9 +24,9 @@
 #include <cstdint>
 #include <numbers>
 
-#include "fusegraph/fast_math.hpp"
-#include "fusegraph/kalman.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/fast_math.hpp"
+#include "fusegraph/math/kalman.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::hybrid {
 

@@ -21,8 +21,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "fusegraph/kalman.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/kalman.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::hybrid {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "fusegraph/fast_math.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/fast_math.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::hybrid {
 

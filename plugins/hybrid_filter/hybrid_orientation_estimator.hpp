@@ -31,8 +31,8 @@
 
 #include "angle_filter.hpp"
 #include "drift_filter.hpp"
-#include "fusegraph/foaw.hpp"
-#include "fusegraph/rest_statistics.hpp"
+#include "fusegraph/math/foaw.hpp"
+#include "fusegraph/math/rest_statistics.hpp"
 
 namespace fusegraph::hybrid {
 

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fusegraph/linear_system.hpp"
+#include "fusegraph/math/linear_system.hpp"
 #include "fusegraph/plugin.hpp"
 
 namespace fusegraph::kalman_filter {

@@ -47,7 +47,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "fusegraph/kalman.hpp"
+#include "fusegraph/math/kalman.hpp"
 #include "fusegraph/node.hpp"
 
 namespace fusegraph::kalman_filter {

@@ -1,7 +1,8 @@
-// fusegraph/fast_math.hpp against the library functions it replaces on the hot path: std::atan2,
-// rotation::matrix_to_euler, rotation::tilt_from_specific_force, rotation::propagate_attitude,
-// rotation::roll_pitch_trig, and the tilt innovation formed from angles.
-#include "fusegraph/fast_math.hpp"
+// fusegraph/math/fast_math.hpp against the library functions it replaces on the hot path:
+// std::atan2, rotation::matrix_to_euler, rotation::tilt_from_specific_force,
+// rotation::propagate_attitude, rotation::roll_pitch_trig, and the tilt innovation formed from
+// angles.
+#include "fusegraph/math/fast_math.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,7 @@
 #include <numbers>
 #include <random>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
-// Tests of the FOAW estimator (framework/include/fusegraph/foaw.hpp), ALGORITHM §4.2 and §9.
-// References: closed-form slopes of ramps and parabolas, a generic least-squares solver (Eigen QR),
-// and the plain O(N²) pseudo-code form against the O(N) running-intersection form.
-#include "fusegraph/foaw.hpp"
+// Tests of the FOAW estimator (framework/math/include/fusegraph/math/foaw.hpp), ALGORITHM §4.2 and
+// §9. References: closed-form slopes of ramps and parabolas, a generic least-squares solver (Eigen
+// QR), and the plain O(N²) pseudo-code form against the O(N) running-intersection form.
+#include "fusegraph/math/foaw.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,9 +3,8 @@ fusegraph_add_test(test_rotation SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_rotation
 fusegraph_add_test(test_kalman SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_kalman.cc)
 fusegraph_add_test(test_linear_system SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_linear_system.cc)
 # ExtendedKalmanFilter<Model> (ceres::Jet autodiff; only the header-only ceres/jet.h is used).
-find_path(FUSEGRAPH_CERES_JET_INCLUDE ceres/jet.h)
-if(FUSEGRAPH_CERES_JET_INCLUDE)
+if(TARGET fusegraph::math_autodiff)
   fusegraph_add_test(test_extended_kalman_filter
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_extended_kalman_filter.cc)
-  target_include_directories(test_extended_kalman_filter SYSTEM PRIVATE ${FUSEGRAPH_CERES_JET_INCLUDE})
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_extended_kalman_filter.cc
+    LIBRARIES fusegraph::math_autodiff)
 endif()

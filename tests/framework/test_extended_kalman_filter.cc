@@ -1,4 +1,4 @@
-// Tests of fusegraph/extended_kalman_filter.hpp: Jet Jacobians against analytic Jacobians and
+// Tests of fusegraph/math/extended_kalman_filter.hpp: Jet Jacobians against analytic Jacobians and
 // central finite differences; the EKF on a linear model equals the linear KF; Q_k = F_u U F_uᵀ +
 // Q' (seed EKF slide, ALGORITHM §6.3).
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "fusegraph/extended_kalman_filter.hpp"
+#include "fusegraph/math/extended_kalman_filter.hpp"
 
 namespace {
 

@@ -1,13 +1,13 @@
-// Tests of fusegraph/kalman.hpp: Joseph form against the textbook form, skipped and row-switched
-// updates, SPD checks, the seed's estimation-theory results in closed form (ALGORITHM §2.3,
-// §4.1), and no heap allocation on the hot path for dynamic sizes.
+// Tests of fusegraph/math/kalman.hpp: Joseph form against the textbook form, skipped and
+// row-switched updates, SPD checks, the seed's estimation-theory results in closed form (ALGORITHM
+// §2.3, §4.1), and no heap allocation on the hot path for dynamic sizes.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
-#include "fusegraph/kalman.hpp"
+#include "fusegraph/math/kalman.hpp"
 
 namespace {
 

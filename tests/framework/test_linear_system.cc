@@ -1,9 +1,10 @@
-// Tests of fusegraph/linear_system.hpp: exact discretisation and Van Loan against closed forms.
+// Tests of fusegraph/math/linear_system.hpp: exact discretisation and Van Loan against closed
+// forms.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "fusegraph/linear_system.hpp"
+#include "fusegraph/math/linear_system.hpp"
 
 namespace {
 

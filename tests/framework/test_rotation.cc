@@ -1,4 +1,4 @@
-// Tests of fusegraph/rotation.hpp against independent references: Eigen's AngleAxis
+// Tests of fusegraph/math/rotation.hpp against independent references: Eigen's AngleAxis
 // composition, closed-form rotations, finite differences (ALGORITHM §1, §9).
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "fusegraph/eval/metrics.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::eval {
 namespace {

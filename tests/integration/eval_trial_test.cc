@@ -9,7 +9,7 @@
 
 #include "fusegraph/csv.hpp"
 #include "fusegraph/eval/trial.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fusegraph::eval {

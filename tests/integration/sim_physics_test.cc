@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/sim/calibration_session.hpp"
 #include "fusegraph/sim/walking.hpp"
 #include "sim_test_util.hpp"

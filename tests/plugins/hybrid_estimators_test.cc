@@ -10,7 +10,7 @@
 #include "../../plugins/hybrid_filter/angle_filter.hpp"
 #include "../../plugins/hybrid_filter/drift_filter.hpp"
 #include "../../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::hybrid {
 namespace {

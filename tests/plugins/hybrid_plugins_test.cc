@@ -14,10 +14,10 @@
 #include "../../plugins/gravity_monitor/gravity_monitor.hpp"
 #include "../../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
 #include "fusegraph/csv.hpp"
-#include "fusegraph/foaw.hpp"
 #include "fusegraph/graph.hpp"
 #include "fusegraph/imu_calibration.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/foaw.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph_test_support.hpp"
 #include "hybrid_sim.hpp"
 

@@ -13,9 +13,9 @@
 
 #include "../../plugins/gravity_monitor/gravity_monitor.hpp"
 #include "../../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
-#include "fusegraph/foaw.hpp"
-#include "fusegraph/kalman.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/foaw.hpp"
+#include "fusegraph/math/kalman.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "hybrid_sim.hpp"
 
 namespace fusegraph::hybrid {

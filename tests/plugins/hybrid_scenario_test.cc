@@ -8,7 +8,7 @@
 
 #include "../../plugins/gravity_monitor/gravity_monitor.hpp"
 #include "../../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "hybrid_sim.hpp"
 
 namespace fusegraph::hybrid {

@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::test {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "fusegraph/csv.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::eval {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "fusegraph/csv.hpp"
 #include "fusegraph/imu_calibration.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/sim/scenario.hpp"
 
 namespace fusegraph::sim {

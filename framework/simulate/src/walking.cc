@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::sim {
 namespace {

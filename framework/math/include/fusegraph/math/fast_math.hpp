@@ -21,7 +21,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::fast_math {
 

@@ -37,7 +37,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "fusegraph/kalman.hpp"
+#include "fusegraph/math/kalman.hpp"
 
 namespace fusegraph {
 
