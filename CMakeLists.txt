@@ -18,7 +18,7 @@ endif()
 
 include(GNUInstallDirs)
 # The build tree mirrors the install layout, so the loader's "next to libfusegraph" rule finds
-# the plugins in both (framework/src/plugin_search.cc).
+# the plugins in both (framework/engine/src/plugin_search.cc).
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
 set(FUSEGRAPH_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/fusegraph/plugins)

@@ -3,7 +3,7 @@
 function(fusegraph_add_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE framework math benchmark::benchmark ${ARG_LIBRARIES})
+  target_link_libraries(${name} PRIVATE engine math benchmark::benchmark ${ARG_LIBRARIES})
   target_compile_options(${name} PRIVATE ${FUSEGRAPH_WARNINGS})
   target_compile_definitions(${name} PRIVATE FUSEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FUSEGRAPH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

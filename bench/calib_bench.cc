@@ -7,7 +7,7 @@
 
 #include "../tests/calibration/calib_synthetic.hpp"
 #include "fusegraph/calibration/job.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/graph.hpp"
 
 namespace {

@@ -14,7 +14,7 @@ add_library(calibration STATIC
 )
 add_library(fusegraph::calibration ALIAS calibration)
 target_include_directories(calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(calibration PUBLIC framework PRIVATE Ceres::ceres Threads::Threads)
+target_link_libraries(calibration PUBLIC engine io math PRIVATE Ceres::ceres Threads::Threads)
 target_compile_options(calibration PRIVATE ${FUSEGRAPH_WARNINGS})
 
 

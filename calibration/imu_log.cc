@@ -4,7 +4,7 @@
 #include <numeric>
 
 #include "fusegraph/calibration/calibration.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fusegraph::calib {
 

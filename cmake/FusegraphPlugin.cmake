@@ -26,8 +26,10 @@ function(fusegraph_add_plugin name)
   target_link_libraries(fusegraph_${name} PRIVATE ${_fw} fusegraph::math ${_entry} ${ARG_LIBRARIES})
   set_target_properties(fusegraph_${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
   if(FUSEGRAPH_IN_TREE)
+    # Installed in <libdir>/fusegraph/plugins: libfusegraph and libfusegraph_io are two levels up.
     set_target_properties(fusegraph_${name} PROPERTIES
-      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FUSEGRAPH_PLUGIN_SUBDIR})
+      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FUSEGRAPH_PLUGIN_SUBDIR}
+      INSTALL_RPATH "$ORIGIN/../..")
     install(TARGETS fusegraph_${name} LIBRARY DESTINATION ${FUSEGRAPH_PLUGIN_SUBDIR})
   endif()
 endfunction()

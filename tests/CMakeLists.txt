@@ -5,7 +5,7 @@ include(GoogleTest)
 function(fusegraph_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE framework math GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
+  target_link_libraries(${name} PRIVATE engine math GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
   target_compile_options(${name} PRIVATE ${FUSEGRAPH_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     FUSEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,6 +1,6 @@
 # The `fusegraph` command line tool.
 add_executable(fusegraph main.cc cmd_run.cc cmd_graph.cc cmd_plugins.cc)
-target_link_libraries(fusegraph PRIVATE framework CLI11::CLI11)
+target_link_libraries(fusegraph PRIVATE engine CLI11::CLI11)
 target_compile_options(fusegraph PRIVATE ${FUSEGRAPH_WARNINGS})
 target_include_directories(fusegraph PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Subcommands that live in other libraries join when those are built.

@@ -3,7 +3,7 @@
 add_library(evaluate STATIC src/metrics.cc src/trial.cc)
 add_library(fusegraph::evaluate ALIAS evaluate)
 target_include_directories(evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(evaluate PUBLIC framework PRIVATE math)
+target_link_libraries(evaluate PUBLIC engine io math)
 target_compile_options(evaluate PRIVATE ${FUSEGRAPH_WARNINGS})
 
 add_library(evaluate_cli STATIC cli_evaluate.cc)

@@ -17,7 +17,7 @@
 #include "fusegraph/config_tree.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/graph.hpp"
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 
 namespace fusegraph::cli {
 namespace {

@@ -10,7 +10,7 @@ add_library(simulate STATIC
 )
 add_library(fusegraph::simulate ALIAS simulate)
 target_include_directories(simulate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(simulate PUBLIC framework PRIVATE math)
+target_link_libraries(simulate PUBLIC engine io math)
 target_compile_options(simulate PRIVATE ${FUSEGRAPH_WARNINGS})
 
 # The subcommand, linked into the `fusegraph` binary by framework/cli.

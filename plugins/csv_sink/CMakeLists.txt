@@ -1,1 +1,1 @@
-fusegraph_add_plugin(csv_sink SOURCES csv_sink.cc)
+fusegraph_add_plugin(csv_sink SOURCES csv_sink.cc LIBRARIES fusegraph::io)

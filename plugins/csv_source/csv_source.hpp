@@ -44,7 +44,7 @@
 #include <string>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/node.hpp"
 
 namespace fusegraph::csv {

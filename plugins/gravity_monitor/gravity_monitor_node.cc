@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/plugin.hpp"
 
 namespace fusegraph::hybrid {

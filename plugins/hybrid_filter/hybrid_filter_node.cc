@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/plugin.hpp"
 
 namespace fusegraph::hybrid {

@@ -1,1 +1,1 @@
-fusegraph_add_plugin(imu_model SOURCES imu_model_node.cc)
+fusegraph_add_plugin(imu_model SOURCES imu_model_node.cc LIBRARIES fusegraph::io)

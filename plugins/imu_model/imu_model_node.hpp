@@ -7,7 +7,7 @@
 //   redundancy check (§2.3): a pair of channels on one axis disagrees when
 //                          |x̂_i − x̂_j| > 4·sqrt(σ_i² + σ_j²)  (needs the channel noise)
 // Channel models come from the calibration file (fusegraph-imu-calibration v1, written by
-// `fusegraph calibrate`; see fusegraph/imu_calibration.hpp) or, without one, from the params
+// `fusegraph calibrate`; see fusegraph/io/imu_calibration.hpp) or, without one, from the params
 // `accel_axes` / `gyro_axes` with k = 1, α = 0, β = 0 (a plain triad: axis map + unit scale).
 //
 // Inputs:   raw          vector<m>  accelerometer channels then gyro channels, in calibration order
@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/node.hpp"
 
 namespace fusegraph::imu_model {

@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "fusegraph/calibration/calibration.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fs = std::filesystem;
 

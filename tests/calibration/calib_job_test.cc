@@ -7,7 +7,7 @@
 
 #include "calib_synthetic.hpp"
 #include "fusegraph/calibration/job.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <limits>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fusegraph::csv_test {

@@ -12,7 +12,7 @@ add_library(test_plugin_eigen_mismatch MODULE plugins/test_plugins.cc)
 target_compile_definitions(test_plugin_eigen_mismatch PRIVATE EIGEN_MAX_ALIGN_BYTES=64)
 target_link_libraries(test_plugin_eigen_mismatch PRIVATE plugin_entry)
 foreach(_p test_plugin_wrong_abi test_plugin_no_manifest test_plugin_eigen_mismatch)
-  target_link_libraries(${_p} PRIVATE framework)
+  target_link_libraries(${_p} PRIVATE engine)
   set_target_properties(${_p} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test_plugins)
 endforeach()

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "csv_test_fixture.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fs = std::filesystem;
 using fusegraph::CsvError;

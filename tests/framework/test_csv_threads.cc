@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "csv_input.hpp"
+#include "fusegraph/io/byte_source.hpp"
 #include "csv_test_fixture.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fs = std::filesystem;
 using fusegraph::CsvError;
@@ -159,9 +159,9 @@ TEST_F(CsvTest, IsalAndZlibInflateTheSameBytesAndFailAtTheSameLine) {
   // Two gzip members, then bytes that are not gzip (ignored, as zlib's gzread does).
   write_gzip(p, {one.substr(0, 100001), one.substr(100001)});
   std::ofstream(p, std::ios::binary | std::ios::app) << "trailing";
-  using fusegraph::csv_detail::Inflater;
+  using fusegraph::io::Inflater;
   for (const Inflater how : {Inflater::kFastest, Inflater::kZlib}) {
-    auto source = fusegraph::csv_detail::open_byte_source(p, how);
+    auto source = fusegraph::io::open_byte_source(p, how);
     ASSERT_TRUE(source->compressed());
     std::string all, error;
     std::vector<char> chunk(7777);
@@ -180,7 +180,7 @@ TEST_F(CsvTest, IsalAndZlibInflateTheSameBytesAndFailAtTheSameLine) {
   const Trace cut = trace(p, {}, {"x"});
   EXPECT_NE(cut.error.find("read error: truncated or corrupt gzip data"), std::string::npos)
       << cut.error;
-  auto source = fusegraph::csv_detail::open_byte_source(p, Inflater::kZlib);
+  auto source = fusegraph::io::open_byte_source(p, Inflater::kZlib);
   std::string zlib_bytes, error;
   std::vector<char> chunk(1 << 16);
   for (;;) {

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "sim_test_util.hpp"
 
 namespace fusegraph::sim::testing {

@@ -7,7 +7,7 @@
 #include <random>
 #include <sstream>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/math/rotation.hpp"
 #include "fusegraph_test_support.hpp"

@@ -10,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "sim_test_util.hpp"
 
 namespace fusegraph::sim {

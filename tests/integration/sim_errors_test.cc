@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "sim_test_util.hpp"
 
 namespace fusegraph::sim {

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "fusegraph/csv.hpp"
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/csv.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/math/rotation.hpp"
 #include "sim_test_util.hpp"
 

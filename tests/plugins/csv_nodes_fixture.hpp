@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/graph.hpp"
 #include "fusegraph_test_support.hpp"
 

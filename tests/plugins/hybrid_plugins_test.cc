@@ -13,9 +13,9 @@
 
 #include "../../plugins/gravity_monitor/gravity_monitor.hpp"
 #include "../../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/graph.hpp"
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/math/foaw.hpp"
 #include "fusegraph/math/rotation.hpp"
 #include "fusegraph_test_support.hpp"

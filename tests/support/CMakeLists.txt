@@ -3,5 +3,5 @@
 # YAML. No GoogleTest or Benchmark dependency, so bench/ can use it without the tests.
 add_library(fusegraph_test_support STATIC graph_support.cc temp_dir.cc)
 target_include_directories(fusegraph_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fusegraph_test_support PUBLIC framework plugin_entry)
+target_link_libraries(fusegraph_test_support PUBLIC engine plugin_entry)
 target_compile_options(fusegraph_test_support PRIVATE ${FUSEGRAPH_WARNINGS})

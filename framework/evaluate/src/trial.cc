@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/math/rotation.hpp"
 
 namespace fusegraph::eval {

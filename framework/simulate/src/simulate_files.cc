@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <limits>
 
-#include "fusegraph/csv.hpp"
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/csv.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/math/rotation.hpp"
 #include "fusegraph/sim/scenario.hpp"
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 
 namespace fusegraph::calib {
 

@@ -18,12 +18,13 @@
 #include <string_view>
 #include <vector>
 
+#include "fusegraph/export.hpp"
 #include "fusegraph/plugin.hpp"
 
 namespace fusegraph {
 
 /// A plugin could not be loaded: missing file, missing symbol, or a version mismatch.
-class PluginError : public std::runtime_error {
+class FUSEGRAPH_API PluginError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
   ~PluginError() override;
@@ -50,7 +51,7 @@ struct NodeTypeInfo {
   std::shared_ptr<Library> library;
 };
 
-class Registry {
+class FUSEGRAPH_API Registry {
  public:
   Registry();
   ~Registry();

@@ -1,4 +1,4 @@
-// Cell-level parsing for CsvReader (framework/src/csv_reader.cc); private to the framework.
+// Cell-level parsing for CsvReader (framework/io/src/csv_reader.cc); private to the framework.
 //
 // parse_cell converts one CSV cell: spaces/tabs trimmed, empty or NaN → quiet NaN ("missing"),
 // a leading '+' accepted, everything else through an exact fast path for short decimals or

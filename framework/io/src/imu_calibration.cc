@@ -1,6 +1,6 @@
 // IMU calibration file: parse (strict), format, atomic save, and the per-sample conversion
 // (ALGORITHM §2.2, §2.3). The noise file lives in imu_noise.cc.
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 
 #include <Eigen/LU>
 #include <cmath>

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "fusegraph/export.hpp"
 #include "fusegraph/params.hpp"
 #include "fusegraph/port.hpp"
 
@@ -30,7 +31,7 @@ struct Tick {
 };
 
 /// Counters a node reports after a run ("rows skipped: 3").
-class Report {
+class FUSEGRAPH_API Report {
  public:
   struct Line {
     std::string name;
@@ -47,7 +48,7 @@ class Report {
 };
 
 /// The ports a node declares. The handles live in the node (members); the graph binds them.
-class Ports {
+class FUSEGRAPH_API Ports {
  public:
   struct Declared {
     std::string name;
@@ -86,7 +87,7 @@ class Ports {
   std::vector<Declared> outputs_;
 };
 
-class Node {
+class FUSEGRAPH_API Node {
  public:
   virtual ~Node() = default;
   Node() = default;
@@ -123,7 +124,7 @@ class Node {
 };
 
 /// Convenience base for sources.
-class Source : public Node {
+class FUSEGRAPH_API Source : public Node {
  public:
   bool is_source() const override { return true; }
 };

@@ -1,4 +1,4 @@
-// Atomic, buffered CSV writer (contract in fusegraph/csv.hpp).
+// Atomic, buffered CSV writer (contract in fusegraph/io/csv.hpp).
 //
 // Rows are formatted with std::to_chars into one buffer, which goes to the temporary file with a
 // single write() (or gzwrite) when it fills. With `write_behind` (the default), write_row() only
@@ -24,7 +24,7 @@
 #include <mutex>
 #include <thread>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fusegraph {
 namespace {

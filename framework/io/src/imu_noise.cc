@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/params.hpp"
 #include "imu_file_format.hpp"
 

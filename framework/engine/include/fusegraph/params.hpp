@@ -23,11 +23,12 @@
 #include <vector>
 
 #include "fusegraph/config_tree.hpp"
+#include "fusegraph/export.hpp"
 
 namespace fusegraph {
 
 /// A bound check for a number: min/max, each inclusive or exclusive.
-struct Check {
+struct FUSEGRAPH_API Check {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
@@ -63,7 +64,7 @@ struct ParamDoc {
   bool required = false;
 };
 
-class Params {
+class FUSEGRAPH_API Params {
  public:
   /// Parameters from a config node (a map, or null for "none given"). `scope` prefixes keys in
   /// errors (e.g. "nodes.monitor.params"). `base_dir` resolves relative paths.

@@ -1,4 +1,4 @@
-// Blocks of rows for CsvReader (framework/src/csv_reader.cc); private to the framework.
+// Blocks of rows for CsvReader (framework/io/src/csv_reader.cc); private to the framework.
 //
 // CsvReader reads ahead in blocks: a Block holds the text of complete lines (at most the read
 // buffer's size), where each non-blank line starts and ends, and, once parsed, the selected
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "csv_cell.hpp"
-#include "csv_input.hpp"
+#include "fusegraph/io/byte_source.hpp"
 
 namespace fusegraph::csv_detail {
 
@@ -60,7 +60,7 @@ struct Block {
 /// Splits the file into blocks of complete lines. Not thread-safe; one thread at a time.
 class BlockFiller {
  public:
-  BlockFiller(std::string path, std::unique_ptr<ByteSource> source, std::size_t capacity);
+  BlockFiller(std::string path, std::unique_ptr<io::ByteSource> source, std::size_t capacity);
   /// Refills `b` with the next lines: text, begin/end/line of each non-blank line, positions,
   /// and `last`/`error` at the end. Parsed values are left to parse_rows().
   void fill(Block& b);
@@ -69,7 +69,7 @@ class BlockFiller {
 
  private:
   std::string path_;
-  std::unique_ptr<ByteSource> source_;
+  std::unique_ptr<io::ByteSource> source_;
   std::size_t capacity_;
   std::unique_ptr<char[]> carry_;  // a partial line left over from the previous block
   std::size_t carry_size_ = 0;

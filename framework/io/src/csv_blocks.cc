@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "csv_cell.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fusegraph::csv_detail {
 namespace {
@@ -60,7 +60,8 @@ RowError parse_row(const char* b, const char* e, const Selection& sel, double* v
 
 }  // namespace
 
-BlockFiller::BlockFiller(std::string path, std::unique_ptr<ByteSource> source, std::size_t capacity)
+BlockFiller::BlockFiller(std::string path, std::unique_ptr<io::ByteSource> source,
+                         std::size_t capacity)
     : path_(std::move(path)),
       source_(std::move(source)),
       capacity_(capacity),

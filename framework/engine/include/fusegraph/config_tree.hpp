@@ -1,8 +1,8 @@
 // A parsed configuration document: a tree of scalars, sequences and maps, each node remembering
 // the file, line and column it came from, so that every configuration error can name them.
 //
-// YAML is parsed into this tree once (framework/src/yaml_tree.cc); everything after that works on
-// the tree, which keeps yaml-cpp out of the headers every plugin includes.
+// YAML is parsed into this tree once (framework/engine/src/yaml_tree.cc); everything after that
+// works on the tree, which keeps yaml-cpp out of the headers every plugin includes.
 #pragma once
 
 #include <memory>
@@ -12,10 +12,12 @@
 #include <utility>
 #include <vector>
 
+#include "fusegraph/export.hpp"
+
 namespace fusegraph {
 
 /// Where something came from: file, 1-based line and column (0 = unknown).
-struct Location {
+struct FUSEGRAPH_API Location {
   std::string file;
   int line = 0;
   int column = 0;
@@ -24,7 +26,7 @@ struct Location {
 
 /// A configuration error: "file:line: key: message". Thrown while a graph is built, never while
 /// it runs.
-class ConfigError : public std::runtime_error {
+class FUSEGRAPH_API ConfigError : public std::runtime_error {
  public:
   ConfigError(const Location& where, std::string key, const std::string& message);
   ~ConfigError() override;
@@ -37,7 +39,7 @@ class ConfigError : public std::runtime_error {
 };
 
 /// One node of a configuration document.
-struct ConfigNode {
+struct FUSEGRAPH_API ConfigNode {
   enum class Kind { kNull, kScalar, kSequence, kMap };
   Kind kind = Kind::kNull;
   std::string scalar;                              // kScalar: the text as written
@@ -55,8 +57,8 @@ struct ConfigNode {
 using ConfigPtr = std::shared_ptr<ConfigNode>;
 
 /// Parses YAML text. `file` names it in errors. Throws ConfigError on a syntax error.
-ConfigPtr parse_yaml(const std::string& text, const std::string& file);
+FUSEGRAPH_API ConfigPtr parse_yaml(const std::string& text, const std::string& file);
 /// Reads and parses a YAML file. Throws ConfigError naming the file if it cannot be read.
-ConfigPtr load_yaml_file(const std::string& path);
+FUSEGRAPH_API ConfigPtr load_yaml_file(const std::string& path);
 
 }  // namespace fusegraph

@@ -1,5 +1,5 @@
 // Byte input of CsvReader: plain files through read(2), gzip through ISA-L or zlib.
-#include "csv_input.hpp"
+#include "fusegraph/io/byte_source.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,13 +9,13 @@
 #include <cerrno>
 #include <cstring>
 
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 #if FUSEGRAPH_HAVE_ISAL
 #include <isa-l/igzip_lib.h>
 #endif
 
-namespace fusegraph::csv_detail {
+namespace fusegraph::io {
 namespace {
 
 constexpr std::size_t kCompressedChunk = std::size_t{128} * 1024;
@@ -214,4 +214,4 @@ std::unique_ptr<ByteSource> open_byte_source(const std::string& path, Inflater i
   return std::make_unique<ZlibSource>(gz);
 }
 
-}  // namespace fusegraph::csv_detail
+}  // namespace fusegraph::io

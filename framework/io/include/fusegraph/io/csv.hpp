@@ -49,11 +49,13 @@
 #include <string_view>
 #include <vector>
 
+#include "fusegraph/io/export.hpp"
+
 namespace fusegraph {
 
 /// An error in a CSV file or in reading/writing one: "path:line: column 'name': detail". The
 /// line is omitted when 0 (about the whole file), the column when empty.
-class CsvError : public std::runtime_error {
+class FUSEGRAPH_IO_API CsvError : public std::runtime_error {
  public:
   CsvError(std::string file, std::int64_t line, std::string column, std::string detail);
   const std::string& file() const { return file_; }
@@ -83,7 +85,7 @@ struct CsvReadOptions {
   bool read_ahead = true;
 };
 
-class CsvReader {
+class FUSEGRAPH_IO_API CsvReader {
  public:
   /// Opens `path` and reads its header. Throws CsvError if it cannot be opened or is empty.
   explicit CsvReader(const std::string& path, const CsvReadOptions& options = {});
@@ -144,7 +146,7 @@ struct CsvWriteOptions {
   bool write_behind = true;
 };
 
-class CsvWriter {
+class FUSEGRAPH_IO_API CsvWriter {
  public:
   /// Creates the temporary file (and missing parent folders) and writes the header. Throws
   /// CsvError naming the path if that fails or if `header` is empty.

@@ -26,10 +26,12 @@
 #include <string_view>
 #include <vector>
 
+#include "fusegraph/export.hpp"
+
 namespace fusegraph {
 
 /// A port type: name + fixed dimension; component names label CSV columns and plots.
-struct PortType {
+struct FUSEGRAPH_API PortType {
   std::string name;
   int dim = 0;
   std::vector<std::string> components;  // empty: components are numbered 0..dim-1
@@ -41,19 +43,26 @@ struct PortType {
 };
 
 namespace types {
-extern const PortType kScalar;      ///< 1: a plain number
-extern const PortType kFlag;        ///< 1: a switch, 0 or 1 (γ switches, QRI)
-extern const PortType kVector3;     ///< 3: x, y, z (rad/s, m/s², ...)
-extern const PortType kEuler;       ///< 3: roll, pitch, yaw (rad), ZYX
-extern const PortType kQuaternion;  ///< 4: w, x, y, z; unit, sensor→world
-extern const PortType kImu;         ///< 7: gx, gy, gz (rad/s), ax, ay, az (m/s²), temp (°C)
-extern const PortType kAny;         ///< inputs only: adopts the type of whatever is connected
+/// 1: a plain number
+FUSEGRAPH_API extern const PortType kScalar;
+/// 1: a switch, 0 or 1 (γ switches, QRI)
+FUSEGRAPH_API extern const PortType kFlag;
+/// 3: x, y, z (rad/s, m/s², ...)
+FUSEGRAPH_API extern const PortType kVector3;
+/// 3: roll, pitch, yaw (rad), ZYX
+FUSEGRAPH_API extern const PortType kEuler;
+/// 4: w, x, y, z; unit, sensor→world
+FUSEGRAPH_API extern const PortType kQuaternion;
+/// 7: gx, gy, gz (rad/s), ax, ay, az (m/s²), temp (°C)
+FUSEGRAPH_API extern const PortType kImu;
+/// inputs only: adopts the type of whatever is connected
+FUSEGRAPH_API extern const PortType kAny;
 /// `vector<n>`: n numbers.
-PortType vector(int n);
+FUSEGRAPH_API PortType vector(int n);
 /// `covariance<n>`: an n×n matrix, row-major.
-PortType covariance(int n);
+FUSEGRAPH_API PortType covariance(int n);
 /// Looks up a type by name ("vector3", "covariance<2>", "vector<5>"); dim 0 if unknown.
-PortType by_name(std::string_view name);
+FUSEGRAPH_API PortType by_name(std::string_view name);
 }  // namespace types
 
 /// One port's value as stored by the graph. Allocated once; never moves while a graph runs.
@@ -66,13 +75,13 @@ struct PortValue {
 
 namespace detail {
 /// The value an input reads before it is connected: invalid, zero-size.
-const PortValue* unconnected_value();
-/// The graph builder's access to port and node internals (framework/src/graph_impl.hpp).
+FUSEGRAPH_API const PortValue* unconnected_value();
+/// The graph builder's access to port and node internals (framework/engine/src/graph_impl.hpp).
 struct GraphAccess;
 }  // namespace detail
 
 /// Base of InputPort<N>; the graph binds it to the upstream output's storage.
-class InputPortBase {
+class FUSEGRAPH_API InputPortBase {
  public:
   bool valid() const { return value_->valid; }
   double stamp() const { return value_->stamp; }
@@ -101,7 +110,7 @@ class InputPort : public InputPortBase {
 };
 
 /// Base of OutputPort<N>; points at storage the graph owns.
-class OutputPortBase {
+class FUSEGRAPH_API OutputPortBase {
  public:
   bool valid() const { return value_.valid; }
   double stamp() const { return value_.stamp; }

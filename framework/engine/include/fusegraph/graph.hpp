@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "fusegraph/config_tree.hpp"
+#include "fusegraph/export.hpp"
 #include "fusegraph/registry.hpp"
 
 namespace fusegraph {
@@ -41,7 +42,7 @@ struct GraphOptions {
   bool scan_plugins = true;
 };
 
-struct RunSummary {
+struct FUSEGRAPH_API RunSummary {
   std::int64_t samples = 0;
   double seconds = 0.0;
   struct NodeReport {
@@ -52,7 +53,7 @@ struct RunSummary {
   std::string to_string() const;
 };
 
-class Graph {
+class FUSEGRAPH_API Graph {
  public:
   static Graph from_file(const std::string& path, const GraphOptions& options = {});
   /// `name` labels errors; relative paths resolve against `base_dir`.
@@ -86,7 +87,7 @@ class Graph {
   /// Graphviz dot.
   std::string dot() const;
 
-  /// Implementation detail (framework/src/graph_impl.hpp).
+  /// Implementation detail (framework/engine/src/graph_impl.hpp).
   struct Impl;
 
  private:
@@ -96,6 +97,7 @@ class Graph {
 
 /// Applies `node.param=value` overrides to a parsed config (used by Graph and by tools that
 /// rewrite configs, such as `fusegraph evaluate`).
-void apply_overrides(const ConfigPtr& root, const std::vector<std::string>& overrides);
+FUSEGRAPH_API void apply_overrides(const ConfigPtr& root,
+                                   const std::vector<std::string>& overrides);
 
 }  // namespace fusegraph

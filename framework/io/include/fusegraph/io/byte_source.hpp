@@ -1,4 +1,5 @@
-// Byte input of CsvReader (framework/src/csv_reader.cc); private to the framework.
+// Byte input of CsvReader (framework/io/src/csv_reader.cc), public so that the gzip inflaters can
+// be tested and reused on their own.
 //
 // A ByteSource yields the bytes of a file, inflated if it is gzip data: the first two bytes
 // 1f 8b select gzip, anything else is read through unchanged (the name does not matter).
@@ -12,14 +13,16 @@
 #include <memory>
 #include <string>
 
-namespace fusegraph::csv_detail {
+#include "fusegraph/io/export.hpp"
+
+namespace fusegraph::io {
 
 enum class Inflater {
   kFastest,  // ISA-L if built with it, else zlib
   kZlib,     // zlib, whatever the build has (the fallback; tests compare both)
 };
 
-class ByteSource {
+class FUSEGRAPH_IO_API ByteSource {
  public:
   virtual ~ByteSource() = default;
   /// Fills buf[0, n) as far as the file allows and returns the count: fewer than n bytes only
@@ -32,10 +35,10 @@ class ByteSource {
 };
 
 /// Opens `path`. Throws CsvError(path, 0, "", "cannot open: ...") if it cannot be read.
-std::unique_ptr<ByteSource> open_byte_source(const std::string& path,
-                                             Inflater inflater = Inflater::kFastest);
+FUSEGRAPH_IO_API std::unique_ptr<ByteSource> open_byte_source(
+    const std::string& path, Inflater inflater = Inflater::kFastest);
 
 /// True if open_byte_source(..., kFastest) inflates with ISA-L.
-bool fastest_inflater_is_isal();
+FUSEGRAPH_IO_API bool fastest_inflater_is_isal();
 
-}  // namespace fusegraph::csv_detail
+}  // namespace fusegraph::io

@@ -1,4 +1,4 @@
-// Streaming CSV reader (contract in fusegraph/csv.hpp).
+// Streaming CSV reader (contract in fusegraph/io/csv.hpp).
 //
 // The file is read in blocks of complete lines (csv_blocks.hpp) through a ring of three: with
 // `read_ahead`, a second thread inflates, splits and parses up to two blocks ahead of the caller,
@@ -15,7 +15,7 @@
 
 #include "csv_blocks.hpp"
 #include "csv_cell.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace fusegraph {
 namespace {
@@ -214,7 +214,7 @@ CsvReader::CsvReader(const std::string& path, const CsvReadOptions& options)
   Impl& r = *impl_;
   r.path = path;
   r.opt = options;
-  auto source = csv_detail::open_byte_source(path);
+  auto source = io::open_byte_source(path);
   std::error_code ec;
   r.file_size = static_cast<double>(std::filesystem::file_size(path, ec));
   const std::size_t capacity = std::clamp<std::size_t>(options.buffer_bytes, 64, kMaxBuffer);

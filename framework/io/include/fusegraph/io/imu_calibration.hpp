@@ -52,6 +52,7 @@
 #include <vector>
 
 #include "fusegraph/config_tree.hpp"
+#include "fusegraph/io/export.hpp"
 
 namespace fusegraph {
 
@@ -95,13 +96,13 @@ struct ImuCalibration {
 };
 
 /// Parses a calibration document (`where` of the root names the file). Throws ConfigError.
-ImuCalibration parse_imu_calibration(const ConfigPtr& root);
+FUSEGRAPH_IO_API ImuCalibration parse_imu_calibration(const ConfigPtr& root);
 /// Reads a calibration file. Throws ConfigError (file:line: key: message).
-ImuCalibration load_imu_calibration(const std::string& path);
+FUSEGRAPH_IO_API ImuCalibration load_imu_calibration(const std::string& path);
 /// The YAML text of a calibration (numbers with round-trip precision).
-std::string format_imu_calibration(const ImuCalibration& cal);
+FUSEGRAPH_IO_API std::string format_imu_calibration(const ImuCalibration& cal);
 /// Writes atomically (temp file + rename). Throws std::runtime_error naming the path.
-void save_imu_calibration(const ImuCalibration& cal, const std::string& path);
+FUSEGRAPH_IO_API void save_imu_calibration(const ImuCalibration& cal, const std::string& path);
 
 /// ALGORITHM §2.2: x̂ = (V − α − β·(T − T_ref)) / k for one channel.
 inline double calibrate_channel(const ImuChannelCalibration& c, double raw, double temperature,
@@ -112,15 +113,15 @@ inline double calibrate_channel(const ImuChannelCalibration& c, double raw, doub
 /// ALGORITHM §2.2 for every channel of a sensor: out[j] = x̂_j from raw[j]. `raw` and `out`
 /// hold sensor.channels.size() values. A non-finite raw value gives a NaN out value (the caller
 /// counts it as missing). No allocation.
-void calibrate_channels(const ImuSensorCalibration& sensor, const double* raw, double temperature,
-                        double t_ref, double* out) noexcept;
+FUSEGRAPH_IO_API void calibrate_channels(const ImuSensorCalibration& sensor, const double* raw,
+                                         double temperature, double t_ref, double* out) noexcept;
 
 /// ALGORITHM §2.3: weighted least-squares fusion of calibrated channel values onto the three
 /// body axes (weights 1/σ_j² with σ_j = noise_std/gain, equal weights when unknown), followed by
 /// the misalignment: x_body = T · x_axes. Channels whose value is not finite are left out; returns
 /// false (and leaves `body` untouched) when an axis has no finite channel. No allocation.
-bool fuse_channels(const ImuSensorCalibration& sensor, const double* calibrated,
-                   Eigen::Vector3d& body) noexcept;
+FUSEGRAPH_IO_API bool fuse_channels(const ImuSensorCalibration& sensor, const double* calibrated,
+                                    Eigen::Vector3d& body) noexcept;
 
 /// Noise parameters from the Allan deviation (ALGORITHM §3.5).
 struct ImuNoise {
@@ -145,13 +146,13 @@ struct ImuNoise {
   double sample_rate = 0.0;  // Hz
 };
 
-ImuNoise parse_imu_noise(const ConfigPtr& root);
-ImuNoise load_imu_noise(const std::string& path);
-std::string format_imu_noise(const ImuNoise& noise);
-void save_imu_noise(const ImuNoise& noise, const std::string& path);
+FUSEGRAPH_IO_API ImuNoise parse_imu_noise(const ConfigPtr& root);
+FUSEGRAPH_IO_API ImuNoise load_imu_noise(const std::string& path);
+FUSEGRAPH_IO_API std::string format_imu_noise(const ImuNoise& noise);
+FUSEGRAPH_IO_API void save_imu_noise(const ImuNoise& noise, const std::string& path);
 
 /// Writes `text` to `path` atomically (temp file in the same folder, then rename). Throws
 /// std::runtime_error naming the path.
-void write_file_atomically(const std::string& path, const std::string& text);
+FUSEGRAPH_IO_API void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace fusegraph
