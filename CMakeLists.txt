@@ -47,17 +47,11 @@ endif()
 set(FUSEGRAPH_IN_TREE ON)
 include(cmake/FusegraphPlugin.cmake)
 
-add_subdirectory(framework)
-add_subdirectory(plugins)
-if(FUSEGRAPH_BUILD_CALIBRATION AND EXISTS ${PROJECT_SOURCE_DIR}/calibration/CMakeLists.txt)
-  add_subdirectory(calibration)
+add_subdirectory(framework)  # engine, math, io, simulate, evaluate, cli (framework/README.md)
+if(FUSEGRAPH_BUILD_CALIBRATION)
+  add_subdirectory(calibration)  # a tool like simulate and evaluate, kept at the top level
 endif()
-foreach(_lib simulate evaluate)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/framework/${_lib}/CMakeLists.txt)
-    add_subdirectory(framework/${_lib})
-  endif()
-endforeach()
-add_subdirectory(framework/cli)
+add_subdirectory(plugins)
 
 if(FUSEGRAPH_BUILD_TESTS OR FUSEGRAPH_BUILD_BENCH)
   add_subdirectory(tests/support)  # fusegraph_test_support: scaffolding of tests and bench

@@ -18,10 +18,8 @@ target_link_libraries(calibration PUBLIC engine io math PRIVATE Ceres::ceres Thr
 target_compile_options(calibration PRIVATE ${FUSEGRAPH_WARNINGS})
 
 
-# The `fusegraph calibrate` subcommand; framework/cli links `calibrate_cli` into the executable
-# when the target exists (alias calibration_cli).
-add_library(calibrate_cli STATIC cli_calibrate.cc)
-add_library(calibration_cli ALIAS calibrate_cli)
-target_link_libraries(calibrate_cli PUBLIC calibration CLI11::CLI11 PRIVATE Threads::Threads)
-target_include_directories(calibrate_cli PUBLIC ${PROJECT_SOURCE_DIR}/framework/cli)
+# `fusegraph calibrate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
+# library, linked into the executable by framework/cli.
+add_library(calibrate_cli OBJECT cli_calibrate.cc)
+target_link_libraries(calibrate_cli PUBLIC calibration cli_api PRIVATE Threads::Threads)
 target_compile_options(calibrate_cli PRIVATE ${FUSEGRAPH_WARNINGS})

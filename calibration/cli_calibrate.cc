@@ -2,8 +2,8 @@
 // only, one summary table, exit code 1 if any log failed (the others still run).
 #include <cstdio>
 
-#include "commands.hpp"
 #include "fusegraph/calibration/job.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 
 namespace fusegraph::cli {
 
@@ -28,5 +28,7 @@ void add_calibrate_command(CLI::App& app, int& status) {
     status = failed ? 1 : 0;
   });
 }
+
+FUSEGRAPH_CLI_SUBCOMMAND("calibrate", add_calibrate_command);
 
 }  // namespace fusegraph::cli

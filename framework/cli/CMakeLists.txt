@@ -1,15 +1,18 @@
-# The `fusegraph` command line tool.
-add_executable(fusegraph main.cc cmd_run.cc cmd_graph.cc cmd_plugins.cc)
-target_link_libraries(fusegraph PRIVATE engine CLI11::CLI11)
+# cli_api (fusegraph::cli_api): how a tool library adds its subcommand to the executable
+# (fusegraph/cli/subcommand.hpp). The tools link this; only the executable links the tools.
+add_library(cli_api STATIC src/subcommand.cc)
+add_library(fusegraph::cli_api ALIAS cli_api)
+target_include_directories(cli_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cli_api PUBLIC CLI11::CLI11)
+target_compile_options(cli_api PRIVATE ${FUSEGRAPH_WARNINGS})
+
+# The `fusegraph` executable: its own run / plugins / graph, plus the subcommands of the tools it
+# ships. Each <tool>_cli is an OBJECT library, so its registration is linked in, never dropped.
+add_executable(fusegraph src/main.cc src/cmd_run.cc src/cmd_graph.cc src/cmd_plugins.cc)
+target_link_libraries(fusegraph PRIVATE engine cli_api simulate_cli evaluate_cli compare_cli)
+if(FUSEGRAPH_BUILD_CALIBRATION)
+  target_link_libraries(fusegraph PRIVATE calibrate_cli)
+endif()
 target_compile_options(fusegraph PRIVATE ${FUSEGRAPH_WARNINGS})
-target_include_directories(fusegraph PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# Subcommands that live in other libraries join when those are built.
-foreach(_sub calibrate simulate evaluate compare)
-  if(TARGET ${_sub}_cli)
-    string(TOUPPER ${_sub} _SUB)
-    target_link_libraries(fusegraph PRIVATE ${_sub}_cli)
-    target_compile_definitions(fusegraph PRIVATE FUSEGRAPH_HAVE_${_SUB})
-  endif()
-endforeach()
 set_target_properties(fusegraph PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS fusegraph EXPORT fusegraphTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

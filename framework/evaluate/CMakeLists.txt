@@ -6,17 +6,16 @@ target_include_directories(evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(evaluate PUBLIC engine io math)
 target_compile_options(evaluate PRIVATE ${FUSEGRAPH_WARNINGS})
 
-add_library(evaluate_cli STATIC cli_evaluate.cc)
-target_link_libraries(evaluate_cli PUBLIC evaluate CLI11::CLI11)
-target_include_directories(evaluate_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli)
+# `fusegraph evaluate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
+# library, linked into the executable by framework/cli.
+add_library(evaluate_cli OBJECT cli_evaluate.cc)
+target_link_libraries(evaluate_cli PUBLIC evaluate cli_api)
 target_compile_options(evaluate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
 
 # `fusegraph compare`: N pipelines × M recordings on a thread pool, one results table
 # (Markdown/CSV/JSON), figures through scripts/plot_results.py (installed beside the data).
-find_package(Threads REQUIRED)
-add_library(compare_cli STATIC cli_compare.cc compare_report.cc)
-target_link_libraries(compare_cli PUBLIC evaluate CLI11::CLI11 Threads::Threads)
-target_include_directories(compare_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli)
+add_library(compare_cli OBJECT cli_compare.cc compare_report.cc)
+target_link_libraries(compare_cli PUBLIC evaluate cli_api Threads::Threads)
 target_compile_definitions(compare_cli PRIVATE FUSEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(compare_cli PRIVATE ${FUSEGRAPH_WARNINGS})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_results.py

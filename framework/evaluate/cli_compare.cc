@@ -24,8 +24,8 @@
 #include <thread>
 #include <vector>
 
-#include "commands.hpp"
 #include "compare_report.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 #include "fusegraph/config_tree.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/graph.hpp"
@@ -252,5 +252,7 @@ void add_compare_command(CLI::App& app, int& status) {
   cmd->add_flag("--plots", a->plots, "draw figures with scripts/plot_results.py (matplotlib)");
   cmd->callback([a, &status] { status = compare(*a); });
 }
+
+FUSEGRAPH_CLI_SUBCOMMAND("compare", add_compare_command);
 
 }  // namespace fusegraph::cli

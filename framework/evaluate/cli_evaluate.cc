@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 #include "fusegraph/config_tree.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/graph.hpp"
@@ -149,5 +149,7 @@ void add_evaluate_command(CLI::App& app, int& status) {
     status = 0;
   });
 }
+
+FUSEGRAPH_CLI_SUBCOMMAND("evaluate", add_evaluate_command);
 
 }  // namespace fusegraph::cli

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "commands.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 #include "fusegraph/sim/scenario.hpp"
 
 namespace fusegraph::cli {
@@ -34,5 +34,7 @@ void add_simulate_command(CLI::App& app, int& status) {
     status = 0;
   });
 }
+
+FUSEGRAPH_CLI_SUBCOMMAND("simulate", add_simulate_command);
 
 }  // namespace fusegraph::cli

@@ -1,15 +1,12 @@
-// fusegraph: one binary, subcommands (DESIGN "Command line").
-#include <unistd.h>
-
+// fusegraph: one binary, subcommands (DESIGN "Command line"). `run`, `plugins` and `graph` are the
+// executable's own; the tools linked into it (simulate, evaluate, compare, calibrate) registered
+// theirs (fusegraph/cli/subcommand.hpp).
 #include <cstdio>
 #include <exception>
 
 #include "commands.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 #include "fusegraph/version.hpp"
-
-namespace fusegraph::cli {
-bool show_progress() { return isatty(STDERR_FILENO) != 0; }
-}  // namespace fusegraph::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"fusegraph: sensor-fusion pipelines for IMU orientation estimation"};
@@ -19,18 +16,7 @@ int main(int argc, char** argv) {
   fusegraph::cli::add_run_command(app, status);
   fusegraph::cli::add_plugins_command(app, status);
   fusegraph::cli::add_graph_command(app, status);
-#ifdef FUSEGRAPH_HAVE_CALIBRATE
-  fusegraph::cli::add_calibrate_command(app, status);
-#endif
-#ifdef FUSEGRAPH_HAVE_SIMULATE
-  fusegraph::cli::add_simulate_command(app, status);
-#endif
-#ifdef FUSEGRAPH_HAVE_EVALUATE
-  fusegraph::cli::add_evaluate_command(app, status);
-#endif
-#ifdef FUSEGRAPH_HAVE_COMPARE
-  fusegraph::cli::add_compare_command(app, status);
-#endif
+  fusegraph::cli::add_registered_subcommands(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
