@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "../tests/calibration/calib_synthetic.hpp"
+#include "calib_synthetic.hpp"
 #include "fusegraph/calibration/job.hpp"
 #include "fusegraph/io/csv.hpp"
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "fusegraph/io/csv.hpp"
 #include "fusegraph/graph.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace {
 

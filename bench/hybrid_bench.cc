@@ -4,19 +4,19 @@
 // Graph variants: 0 source only, 1 seed pipeline (monitor + window N = 100 + hybrid), 2 without
 // the window, 3 standard KF (1–3 end in a node reading the quaternion, or the Euler angles when
 // euler:1), 4/5/6 gravity_monitor / adaptive_window / imu_model alone.
-// Data: the synthetic gait of tests/plugins/hybrid_sim.hpp (quasi-static 40 % of each cycle).
+// Data: the synthetic gait of tests/support/hybrid_sim.hpp (quasi-static 40 % of each cycle).
 #include <benchmark/benchmark.h>
 
 #include <string>
 #include <vector>
 
-#include "../plugins/gravity_monitor/gravity_monitor.hpp"
-#include "../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
-#include "../tests/plugins/hybrid_sim.hpp"
 #include "fusegraph/graph.hpp"
 #include "fusegraph/math/foaw.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph_bench_support.hpp"
+#include "gravity_monitor.hpp"
+#include "hybrid_orientation_estimator.hpp"
+#include "hybrid_sim.hpp"
 
 namespace {
 

@@ -31,5 +31,7 @@ function(fusegraph_add_plugin name)
       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${FUSEGRAPH_PLUGIN_SUBDIR}
       INSTALL_RPATH "$ORIGIN/../..")
     install(TARGETS fusegraph_${name} LIBRARY DESTINATION ${FUSEGRAPH_PLUGIN_SUBDIR})
+    # Every in-tree plugin module, for tests that run the CLI on the build tree.
+    set_property(GLOBAL APPEND PROPERTY FUSEGRAPH_PLUGIN_MODULES fusegraph_${name})
   endif()
 endfunction()

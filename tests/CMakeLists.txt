@@ -1,9 +1,25 @@
+# GoogleTest suites, one folder per layer or component, mirroring the code:
+#   engine/  math/  io/  plugins/<plugin>/  simulate/  evaluate/  calibration/   unit tests
+#   integration/                     end to end: the built CLI, the install, the seed's claims
+#   support/                         scaffolding shared with bench/ (added by the top level)
+# Test files are named <what>_test.cc.
 include(GoogleTest)
 
-# fusegraph_add_test(<name> SOURCES <src>... [LIBRARIES <lib>...])
+# fusegraph_add_test(<name> [INTEGRATION] SOURCES <src>... [LIBRARIES <lib>...])
 # A GoogleTest executable registered with ctest; knows where the repository and ../shared/data are.
+# Label `unit` (the default): in-process, without the CLI or big data; CI runs these a second time
+# under ASan + UBSan. Label `integration` (INTEGRATION): everything else; not built when
+# FUSEGRAPH_BUILD_INTEGRATION_TESTS is OFF, which drops nothing else.
 function(fusegraph_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "INTEGRATION" "" "SOURCES;LIBRARIES" ${ARGN})
+  if(ARG_INTEGRATION)
+    if(NOT FUSEGRAPH_BUILD_INTEGRATION_TESTS)
+      return()
+    endif()
+    set(_label integration)
+  else()
+    set(_label unit)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE engine math GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
   target_compile_options(${name} PRIVATE ${FUSEGRAPH_WARNINGS})
@@ -11,25 +27,18 @@ function(fusegraph_add_test name)
     FUSEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FUSEGRAPH_BINARY_DIR="${PROJECT_BINARY_DIR}"
     FUSEGRAPH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-  # Tests under tests/integration drive the CLI or the install; the others are unit tests, which
-  # CI runs a second time under the sanitizers.
-  get_filename_component(_dir ${CMAKE_CURRENT_SOURCE_DIR} NAME)
-  if(_dir STREQUAL "integration")
-    set(_label integration)
-  else()
-    set(_label unit)
-  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${_label})
 endfunction()
 
-foreach(_dir framework plugins calibration integration)
-  if(_dir STREQUAL "calibration" AND NOT TARGET calibration)
-    continue()  # FUSEGRAPH_BUILD_CALIBRATION=OFF
-  endif()
-  if(_dir STREQUAL "integration" AND NOT FUSEGRAPH_BUILD_INTEGRATION_TESTS)
-    continue()
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
-    add_subdirectory(${_dir})
-  endif()
-endforeach()
+add_subdirectory(engine)
+add_subdirectory(math)
+add_subdirectory(io)
+add_subdirectory(plugins)
+add_subdirectory(simulate)
+add_subdirectory(evaluate)
+if(FUSEGRAPH_BUILD_CALIBRATION)
+  add_subdirectory(calibration)
+endif()
+if(FUSEGRAPH_BUILD_INTEGRATION_TESTS)
+  add_subdirectory(integration)
+endif()

@@ -1,6 +1,9 @@
-# Each *.cmake file here adds the tests of one part (fusegraph_add_test, tests/CMakeLists.txt).
-file(GLOB _fragments ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(SORT _fragments)
-foreach(_f ${_fragments})
-  include(${_f})
-endforeach()
+# The Ceres calibration (calibration/, ALGORITHM §3): synthetic recovery, the imucal recording in
+# ../shared/data, jobs and batches, Allan noise, and the simulator's calibration session.
+fusegraph_add_test(calib_synthetic_test SOURCES calib_synthetic_test.cc
+  LIBRARIES fusegraph_calib_test_support)
+fusegraph_add_test(calib_imucal_test SOURCES calib_imucal_test.cc LIBRARIES calibration)
+fusegraph_add_test(calib_job_test SOURCES calib_job_test.cc
+  LIBRARIES fusegraph_calib_test_support fusegraph_test_support)
+fusegraph_add_test(sim_calibration_test SOURCES sim_calibration_test.cc
+  LIBRARIES calibration fusegraph_sim_test_support)

@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "../integration/sim_test_util.hpp"
 #include "fusegraph/calibration/calibration.hpp"
+#include "sim_test_util.hpp"
 
 namespace fusegraph::sim {
 namespace {

@@ -1,7 +1,7 @@
 // The seed's claims C2–C4 (ALGORITHM §8.2) on the shipped scenarios (configs/scenarios, 300 s at
 // 200 Hz, seed 1, SI triad layout) with the pipelines of configs/experiments, run by the real
 // `fusegraph compare` and scored by the evaluation library (eval::evaluate_trial) plus per-sample
-// figures read from the estimate files. C1 is sim_claims_test.cc, C9 tests/plugins/
+// figures read from the estimate files. C1 is sim_claims_test.cc, C9 tests/plugins/hybrid_filter/
 // hybrid_stability_test.cc. Tolerances: the value measured when the test was written (printed by
 // each test) with the margin stated beside it; docs/RESULTS.md shows the same experiments.
 #include <gtest/gtest.h>

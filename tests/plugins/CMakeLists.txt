@@ -1,6 +1,7 @@
-# Each *.cmake file here adds the tests of one part (fusegraph_add_test, tests/CMakeLists.txt).
-file(GLOB _fragments ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(SORT _fragments)
-foreach(_f ${_fragments})
-  include(${_f})
-endforeach()
+# One folder per plugin (plugins/<name>), the plugins linked statically through <name>_objects.
+# filter_test_util.hpp, shared by the filter plugins' tests, is in this folder.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+add_subdirectory(csv_nodes)
+add_subdirectory(hybrid_filter)
+add_subdirectory(kalman_filter)
+add_subdirectory(extended_kalman_filter)

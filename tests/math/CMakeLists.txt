@@ -1,0 +1,12 @@
+# The header-only math (framework/math): rotations (ALGORITHM §1, §9), the Kalman update (§2.3,
+# §4.1), linear-system discretisation, the hot-path fast_math, the FOAW estimator (§4.2) and the
+# autodiff EKF (§6.3), each against an independent reference.
+fusegraph_add_test(rotation_test SOURCES rotation_test.cc)
+fusegraph_add_test(kalman_test SOURCES kalman_test.cc)
+fusegraph_add_test(linear_system_test SOURCES linear_system_test.cc)
+fusegraph_add_test(fast_math_test SOURCES fast_math_test.cc)
+fusegraph_add_test(foaw_test SOURCES foaw_test.cc)
+if(TARGET fusegraph::math_autodiff)
+  fusegraph_add_test(extended_kalman_filter_test SOURCES extended_kalman_filter_test.cc
+    LIBRARIES fusegraph::math_autodiff)
+endif()

@@ -1,0 +1,14 @@
+# The seed's hybrid filter: its estimator classes and plugins gravity_monitor, adaptive_window,
+# imu_model and hybrid_filter (ALGORITHM §2, §4.2, §5, §7.3, §9).
+fusegraph_add_test(hybrid_estimators_test SOURCES hybrid_estimators_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry)
+fusegraph_add_test(hybrid_stability_test SOURCES hybrid_stability_test.cc
+  LIBRARIES hybrid_filter_objects plugin_entry)
+fusegraph_add_test(hybrid_scenario_test SOURCES hybrid_scenario_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry fusegraph_test_support)
+fusegraph_add_test(hybrid_plugins_test SOURCES hybrid_plugins_test.cc
+  LIBRARIES gravity_monitor_objects adaptive_window_objects imu_model_objects
+    hybrid_filter_objects csv_source_objects csv_sink_objects plugin_entry
+    fusegraph_test_support)
+fusegraph_add_test(hybrid_reference_test SOURCES hybrid_reference_test.cc
+  LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry fusegraph_test_support)

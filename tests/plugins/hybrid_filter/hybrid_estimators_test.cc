@@ -1,0 +1,321 @@
+// Unit tests of the hybrid filter's estimator classes (ALGORITHM §9): F1 gate and switches, F2
+// forgetting, F3 skipped updates, exact vs forward-Euler propagation. References are closed
+// forms computed here independently of the classes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "angle_filter.hpp"
+#include "drift_filter.hpp"
+#include "fusegraph/math/rotation.hpp"
+#include "gravity_monitor.hpp"
+#include "hybrid_orientation_estimator.hpp"
+
+namespace fusegraph::hybrid {
+namespace {
+
+constexpr double kT = 1.0 / 200.0;
+
+GravityMonitorConfig monitor_config(int debounce) {
+  GravityMonitorConfig c;
+  c.period = kT;
+  c.debounce = debounce;
+  return c;
+}
+
+TEST(GravityMonitor, GateAcceptsGHatAndRejectsTenSigma) {
+  GravityMonitor f1(monitor_config(1));
+  const Eigen::Vector3d up(0.3, -0.2, 0.9);
+  const Eigen::Vector3d dir = up.normalized();
+  // ‖a‖ = ĝ: e = 0, always inside the zone.
+  const auto& a = f1.step(9.80665 * dir, nullptr);
+  EXPECT_TRUE(a.raw);
+  EXPECT_DOUBLE_EQ(a.innovation, 0.0);
+  // Closed-form S of the next step: P_g⁻ + σ_‖a‖² + σ_qs².
+  const auto& c = f1.config();
+  const double s = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
+  const double g_hat = f1.output().g_hat;
+  const auto& b = f1.step((g_hat + 10.0 * std::sqrt(s)) * dir, nullptr);
+  EXPECT_NEAR(b.s, s, 1e-15);
+  EXPECT_FALSE(b.raw);
+  EXPECT_FALSE(b.qri);
+  EXPECT_DOUBLE_EQ(b.g_hat, g_hat) << "a rejected sample must not move ĝ";
+  // Just inside / just outside κ·√S.
+  const double s2 = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
+  EXPECT_TRUE(f1.step((g_hat + 0.99 * c.kappa * std::sqrt(s2)) * dir, nullptr).raw);
+  const double g2 = f1.output().g_hat;
+  const double s3 = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
+  EXPECT_FALSE(f1.step((g2 - 1.01 * c.kappa * std::sqrt(s3)) * dir, nullptr).raw);
+}
+
+TEST(GravityMonitor, ScalarKalmanUpdateMatchesClosedForm) {
+  GravityMonitor f1(monitor_config(1));
+  const auto& c = f1.config();
+  double g = c.gravity, p = c.p0;
+  const double r = c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (int k = 0; k < 500; ++k) {
+    const double m = 9.79 + noise(rng);
+    f1.step(Eigen::Vector3d(0, 0, m), nullptr);
+    const double pp = p + c.q_g * kT, s = pp + r, e = m - g;
+    if (e * e <= c.kappa * c.kappa * s) {
+      g += pp / s * e;
+      p = (1.0 - pp / s) * pp;
+    } else {
+      p = pp;
+    }
+    ASSERT_NEAR(f1.output().g_hat, g, 1e-12);
+    ASSERT_NEAR(f1.p_g(), p, 1e-15);
+  }
+  EXPECT_NEAR(f1.output().g_hat, 9.79, 0.02);
+}
+
+TEST(GravityMonitor, DebounceAndForgettingTriggerOnlyOnZeroToOne) {
+  for (int debounce : {1, 4, 10}) {
+    GravityMonitor f1(monitor_config(debounce));
+    std::mt19937_64 rng(11);
+    std::bernoulli_distribution accept(0.8);
+    int run = 0, transitions = 0;
+    bool prev_qri = false;
+    for (int k = 0; k < 5000; ++k) {
+      const bool ok = accept(rng);
+      const double norm = ok ? f1.output().g_hat : f1.output().g_hat + 3.0;  // 3 m/s² ≫ κ√S
+      const auto& o = f1.step(Eigen::Vector3d(norm, 0, 0), nullptr);
+      run = ok ? run + 1 : 0;
+      const bool qri = run >= debounce;  // independent re-statement of the debounce rule
+      ASSERT_EQ(o.raw, ok);
+      ASSERT_EQ(o.qri, qri) << "k=" << k;
+      ASSERT_EQ(o.gamma_f, !(qri && !prev_qri)) << "γ_f = 0 exactly on QRI 0→1, k=" << k;
+      transitions += qri && !prev_qri;
+      prev_qri = qri;
+    }
+    EXPECT_GT(transitions, 100);
+  }
+}
+
+TEST(GravityMonitor, ForgettingNeedsLongEnoughDynamicSpellWhenAsked) {
+  auto c = monitor_config(1);
+  c.forget_min_off = 5;
+  GravityMonitor f1(c);
+  const double g = c.gravity;
+  auto run = [&](bool ok) { return f1.step(Eigen::Vector3d(0, 0, ok ? g : g + 3.0), nullptr); };
+  for (int k = 0; k < 10; ++k) run(false);
+  EXPECT_FALSE(run(true).gamma_f);  // 10 ≥ 5 off samples
+  for (int k = 0; k < 3; ++k) run(false);
+  EXPECT_TRUE(run(true).gamma_f);  // only 3
+}
+
+TEST(GravityMonitor, GyroGateAndVectorTest) {
+  auto c = monitor_config(1);
+  c.gyro_gate = 1.5;
+  c.vector_test = true;
+  GravityMonitor f1(c);
+  const Eigen::Vector3d still = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 50; ++k) f1.step(Eigen::Vector3d(0, 0, 9.80665), &still);
+  EXPECT_TRUE(f1.output().raw);
+  const Eigen::Vector3d fast(0, 2.0, 0);
+  EXPECT_FALSE(f1.step(Eigen::Vector3d(0, 0, 9.80665), &fast).raw) << "gyro gate";
+  // Rotated specific force with ‖a‖ = g: passes the norm test, fails the vector test.
+  const Eigen::Vector3d tilted = 9.80665 * Eigen::Vector3d(0.3, 0, 1).normalized();
+  const auto& o = f1.step(tilted, &still);
+  EXPECT_FALSE(o.raw);
+  EXPECT_GT(o.mahalanobis, c.vector_threshold);
+  // Lock-out guard: held still in the new pose for longer than `lockout`, the norm test decides.
+  c.lockout = 20;
+  f1.configure(c);
+  for (int k = 0; k < 50; ++k) f1.step(Eigen::Vector3d(0, 0, 9.80665), &still);
+  for (int k = 0; k < 40; ++k) f1.step(tilted, &still);
+  EXPECT_TRUE(f1.output().raw);
+  EXPECT_EQ(f1.lockouts(), 1);
+}
+
+TEST(DriftFilter, SeedForgettingDrivesGainToIdentity) {
+  DriftFilterConfig c;
+  c.period = kT;
+  c.sigma_f = 0.05;
+  DriftFilter f2(c);
+  const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * 1e-8;
+  const DriftFilter::Matrix23 e12 = Eigen::Matrix<double, 2, 3>::Identity();
+  for (int k = 0; k < 200; ++k) {  // converge: P ≪ σ_f²
+    f2.predict(true, true);
+    f2.update(Eigen::Vector2d(0.01, -0.02), r, e12);
+  }
+  const Eigen::Matrix2d p_before = f2.covariance().topLeftCorner<2, 2>();
+  f2.predict(false, true);  // γ_f = 0: P⁻ = P + Q + σ_f² I
+  const Eigen::Matrix2d p_pred =
+      p_before + (c.q_d * kT + c.sigma_f * c.sigma_f) * Eigen::Matrix2d::Identity();
+  EXPECT_TRUE((f2.covariance().topLeftCorner<2, 2>().isApprox(p_pred, 1e-12)));
+  f2.update(Eigen::Vector2d(0.05, 0.03), r, e12);
+  const Eigen::Matrix2d k_ref = p_pred * (p_pred + r).inverse();
+  EXPECT_TRUE((f2.gain().topRows<2>().isApprox(k_ref, 1e-10)));
+  const Eigen::Matrix2d k_used = f2.gain().topRows<2>();
+  EXPECT_LT((k_used - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_NEAR(f2.state()(0), 0.05, 1e-6);  // the first measurement is taken nearly as is
+}
+
+TEST(DriftFilter, MildForgettingScalesWithOffRunAndInflationIsBounded) {
+  DriftFilterConfig c;
+  c.period = kT;
+  c.forgetting = Forgetting::kMild;
+  c.q_d = 1e-6;
+  c.p0 = 1e-6;
+  DriftFilter f2(c);
+  const double p0 = f2.covariance()(0, 0);
+  for (int k = 0; k < 30; ++k) f2.predict(true, false);  // 30 samples with QRI = 0
+  const double before = f2.covariance()(0, 0);
+  EXPECT_NEAR(before, p0 + 30 * c.q_d * kT, 1e-15);
+  f2.predict(false, true);  // Q_F = m·q_d·T·L_off with L_off = 30
+  EXPECT_NEAR(f2.covariance()(0, 0), before + c.q_d * kT + c.mild_factor * c.q_d * kT * 30, 1e-15);
+  EXPECT_NEAR(f2.covariance()(1, 1), f2.covariance()(0, 0), 1e-18);
+  // Seed forgetting with σ_f² ≫ p_max: the diagonal stops at p_max.
+  c.forgetting = Forgetting::kSeed;
+  c.p_max = 1e-3;
+  f2.configure(c);
+  f2.predict(false, true);
+  EXPECT_NEAR(f2.covariance()(0, 0), c.p_max, 1e-15);
+}
+
+TEST(DriftFilter, BodyBiasModeObservesTheBiasThroughChangingAttitude) {
+  DriftFilterConfig c;
+  c.period = kT;
+  c.state = DriftState::kBodyBias;
+  DriftFilter f2(c);
+  const Eigen::Vector3d bias(0.01, -0.02, 0.015);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * 1e-6;
+  for (int k = 0; k < 4000; ++k) {
+    const Eigen::Vector3d th(0.6 * std::sin(k * 0.003), 0.5 * std::cos(k * 0.002), 0.0);
+    const auto e12 = rotation::euler_rate_rows_12<double>(th);
+    f2.predict(true, true);
+    f2.update(e12 * bias + Eigen::Vector2d(noise(rng), noise(rng)), r, e12);
+  }
+  EXPECT_LT((f2.state() - bias).norm(), 2e-3);
+  EXPECT_TRUE((kalman::is_symmetric_positive_definite(f2.covariance())));
+}
+
+AngleFilterConfig angle_config(Propagation prop) {
+  AngleFilterConfig c;
+  c.period = kT;
+  c.propagation = prop;
+  return c;
+}
+
+TEST(AngleFilter, UpdateSkippedWhenGammaThetaIsZero) {
+  HybridConfig hc;
+  hc.period = kT;
+  HybridOrientationEstimator est(hc);
+  est.initialize(Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d::Zero());
+  HybridInput in;
+  in.gyro = Eigen::Vector3d(0.2, -0.1, 0.05);
+  in.accel = Eigen::Vector3d(1, 2, 9);  // would move the tilt a lot if used
+  in.qri = false;
+  const Eigen::Vector3d th = est.output().euler;
+  const Eigen::Matrix2d p = est.output().p_theta;
+  const auto& o = est.step(in);
+  EXPECT_FALSE(o.gamma_theta);
+  EXPECT_FALSE(o.gamma_d);
+  // Reference: pure exact propagation and P⁻ = P + T²[(EΣ_ωEᵀ)_12 + P_d + σ_fl² I].
+  const Eigen::Quaterniond q_ref =
+      rotation::propagate_attitude<double>(rotation::euler_to_quaternion<double>(th), in.gyro, kT);
+  EXPECT_TRUE(o.euler.isApprox(rotation::quaternion_to_euler<double>(q_ref), 1e-12));
+  const auto e = rotation::euler_rate_matrix<double>(th);
+  const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
+  const auto& ac = est.angle_filter().config();
+  const double pd = est.drift_filter().config().p0 + est.drift_filter().config().q_d * kT;
+  Eigen::Matrix2d q = e12 * ac.sigma_gyro * e12.transpose();
+  q.diagonal().array() += pd + ac.sigma_floor * ac.sigma_floor;
+  EXPECT_TRUE(o.p_theta.isApprox(p + kT * kT * q, 1e-12));
+  EXPECT_EQ(o.nis, 0.0);
+}
+
+TEST(AngleFilter, ExactPropagationMatchesClosedFormRotationEulerDoesNot) {
+  // Constant body rate 10 rad/s about a tilted axis for 0.5 s: q(t) = q0 ⊗ exp(ω t) exactly.
+  const Eigen::Vector3d omega = 10.0 * Eigen::Vector3d(0.3, 0.5, 0.8).normalized();
+  AngleFilter exact(angle_config(Propagation::kExact)), euler(angle_config(Propagation::kEuler));
+  const Eigen::Vector3d th0(0.1, 0.2, 0.0);
+  exact.initialize(th0);
+  euler.initialize(th0);
+  for (int k = 0; k < 100; ++k) {
+    exact.predict(omega, rotation::euler_rate_matrix<double>(exact.euler()),
+                  Eigen::Matrix2d::Zero());
+    euler.predict(omega, rotation::euler_rate_matrix<double>(euler.euler()),
+                  Eigen::Matrix2d::Zero());
+  }
+  const Eigen::Quaterniond truth =
+      rotation::euler_to_quaternion<double>(th0) * rotation::quaternion_exp<double>(omega * 0.5);
+  EXPECT_LT(exact.quaternion().angularDistance(truth), 1e-9);
+  EXPECT_GT(euler.quaternion().angularDistance(truth), 0.01) << "forward Euler drifts at 10 rad/s";
+  EXPECT_TRUE(rotation::is_unit(exact.quaternion()));
+}
+
+TEST(AngleFilter, PitchThroughNinetyDegrees) {
+  // Rotation about the body y axis at 1 rad/s from pitch 0 through ±90° (documented behaviour).
+  const Eigen::Vector3d omega(0, 1.0, 0);
+  AngleFilter exact(angle_config(Propagation::kExact)), euler(angle_config(Propagation::kEuler));
+  for (int k = 1; k <= 400; ++k) {  // 2 rad: past 90°
+    for (AngleFilter* f : {&exact, &euler}) {
+      f->predict(omega, rotation::euler_rate_matrix<double>(f->euler()), Eigen::Matrix2d::Zero());
+      const Eigen::Vector3d f_b =
+          9.81 * rotation::gravity_direction<double>(Eigen::Vector3d(0, k * kT, 0));
+      f->update(f_b, rotation::tilt_jacobian<double>(f->euler(), 9.81));
+      ASSERT_TRUE(f->euler().allFinite());
+      ASSERT_TRUE(f->covariance().allFinite());
+      ASSERT_LE(std::abs(f->euler()(1)), std::numbers::pi / 2 + 1e-12);
+    }
+    const Eigen::Quaterniond truth =
+        rotation::quaternion_exp<double>(Eigen::Vector3d(omega * (k * kT)));
+    ASSERT_LT(exact.quaternion().angularDistance(truth), 2e-3) << "k=" << k;
+  }
+  EXPECT_LE(std::abs(euler.euler()(1)), rotation::kMaxPitch + 1e-12) << "seed mode holds at 89°";
+}
+
+TEST(AngleFilter, TrigFromRotationMatrixMatchesEulerTrig) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-3.1, 3.1), up(-1.55, 1.55);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d e(u(rng), i % 10 == 0 ? (i % 20 == 0 ? 1.5706 : -1.5703) : up(rng),
+                            u(rng));
+    const auto r = rotation::euler_to_matrix<double>(e);
+    const auto a = rotation::roll_pitch_trig(r);
+    const auto b = rotation::roll_pitch_trig<double>(rotation::matrix_to_euler<double>(r));
+    ASSERT_NEAR(a.s1, b.s1, 1e-9);
+    ASSERT_NEAR(a.c1, b.c1, 1e-9);
+    ASSERT_NEAR(a.s2, b.s2, 1e-12);
+    ASSERT_NEAR(a.c2, b.c2, 1e-12);
+  }
+}
+
+TEST(AngleFilter, ExactModeUpdateKeepsQuaternionAndEulerConsistent) {
+  // The F3 correction is applied by rotating q (no rebuild from angles); the ZYX angles of the
+  // new q must equal θ⁻ + K·(θ_a − θ⁻) exactly.
+  AngleFilter f(angle_config(Propagation::kExact));
+  f.initialize(Eigen::Vector3d(0.4, -0.3, 2.0));
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n(0.0, 0.05);
+  for (int k = 0; k < 500; ++k) {
+    f.predict(Eigen::Vector3d(n(rng), n(rng), n(rng)) * 20.0,
+              rotation::euler_rate_matrix<double>(f.trig()), Eigen::Matrix2d::Zero());
+    const Eigen::Vector2d before = f.euler().head<2>();
+    const Eigen::Vector2d tilt(0.4 + n(rng), -0.3 + n(rng));
+    const Eigen::Vector3d f_b =
+        9.81 * rotation::gravity_direction<double>(Eigen::Vector3d(tilt(0), tilt(1), 0.0));
+    ASSERT_TRUE(f.update(f_b, rotation::tilt_jacobian<double>(f.trig(), 9.81)));
+    // The innovation is taken from f and q⁻ without forming the angles: it must still be
+    // tilt(f) − θ⁻.
+    ASSERT_NEAR(f.innovation()(0), rotation::wrap_angle(tilt(0) - before(0)), 1e-12);
+    ASSERT_NEAR(f.innovation()(1), tilt(1) - before(1), 1e-12);
+    const Eigen::Vector2d expected = before + f.gain() * f.innovation();
+    ASSERT_NEAR(f.euler()(0), expected(0), 1e-12);
+    ASSERT_NEAR(f.euler()(1), expected(1), 1e-12);
+    const Eigen::Vector3d from_q = rotation::quaternion_to_euler<double>(f.quaternion());
+    ASSERT_NEAR(from_q(0), f.euler()(0), 1e-9) << "k=" << k;
+    ASSERT_NEAR(from_q(1), f.euler()(1), 1e-9);
+    ASSERT_NEAR(from_q(2), f.euler()(2), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace fusegraph::hybrid

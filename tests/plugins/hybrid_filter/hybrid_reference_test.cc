@@ -1,0 +1,304 @@
+// The hybrid estimator against a second implementation of ALGORITHM §5.4–§5.6 written the plain
+// way: libm trigonometry, Euler angles through rotation::matrix_to_euler, the generic Joseph-form
+// KalmanWorkspace for both updates, and q rebuilt from the corrected Euler angles instead of
+// rotated by a correction quaternion. The estimator's hot path (fast_math, the innovation taken
+// from the accelerometer and q without forming the predicted angles, closed-form 2×2 algebra) must
+// agree with it to rounding on a long gait run, in every mode the bench times.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "fusegraph/math/foaw.hpp"
+#include "fusegraph/math/kalman.hpp"
+#include "fusegraph/math/rotation.hpp"
+#include "gravity_monitor.hpp"
+#include "hybrid_orientation_estimator.hpp"
+#include "hybrid_sim.hpp"
+
+namespace fusegraph::hybrid {
+namespace {
+
+namespace rot = fusegraph::rotation;
+
+struct ReferenceOutput {
+  Eigen::Quaterniond q;
+  Eigen::Vector3d euler;
+  Eigen::Matrix2d p_theta, p_drift;
+  Eigen::Vector2d drift = Eigen::Vector2d::Zero();
+  double nis = 0.0;
+  bool gamma_d = false, gamma_theta = false;
+};
+
+// ALGORITHM §5.6, one step after the other, with no shortcut.
+class ReferenceHybrid {
+ public:
+  ReferenceHybrid(const HybridConfig& c, const Eigen::Vector3d& euler, const Eigen::Vector3d& bias)
+      : c_(c) {
+    q_ = rot::euler_to_quaternion<double>(euler);
+    euler_ = euler;
+    seed_euler_ = c_.angle.propagation == Propagation::kEuler;
+    p_ = c_.angle.p0 * Eigen::Matrix2d::Identity();
+    body_ = c_.drift.state == DriftState::kBodyBias;
+    pd_ = c_.drift.p0 * Eigen::Matrix3d::Identity();
+    if (body_) {
+      xd_ = bias;
+    } else {
+      pd_(2, 2) = 0.0;
+      xd_.head<2>() = rot::euler_rate_matrix<double>(euler).topRows<2>() * bias;
+    }
+  }
+
+  ReferenceOutput step(const HybridInput& in) {
+    const bool standard = c_.mode == HybridMode::kStandard;
+    const double t = c_.period, g = c_.angle.gravity;
+    const Eigen::Vector3d theta_bar = seed_euler_ ? euler_ : rot::quaternion_to_euler<double>(q_);
+    const Eigen::Matrix3d e = rot::euler_rate_matrix<double>(theta_bar);
+    const Eigen::Matrix<double, 2, 3> e12 = e.topRows<2>();
+    const Eigen::Matrix<double, 2, 3> j = rot::tilt_jacobian<double>(theta_bar, g);
+    const bool qri = in.qri;
+    ReferenceOutput out;
+    Eigen::Vector3d omega_corr = Eigen::Vector3d::Zero();
+    Eigen::Matrix2d p_d = Eigen::Matrix2d::Zero();
+    if (!standard) {
+      push_window_sample(in, e12, qri);
+      // F2 prediction with the seed forgetting (§5.4 [S]) bounded by p_max (§13.5).
+      const int dim = body_ ? 3 : 2;
+      for (int i = 0; i < dim; ++i) {
+        double add = c_.drift.q_d * t;
+        if (!in.gamma_f) {
+          const double forget = c_.drift.sigma_f * c_.drift.sigma_f;
+          add += std::min(forget, std::max(0.0, c_.drift.p_max - pd_(i, i) - c_.drift.q_d * t));
+        }
+        pd_(i, i) += add;
+      }
+      const int n = in.window;
+      const int run = static_cast<int>(e_.size());
+      out.gamma_d = qri && in.window_given && in.gamma_aew && n >= 1 && n < run;
+      if (out.gamma_d) {
+        // y_d: the seed's E_12 ω − θ̇_aw (c_g = 1), or the least-squares slope of the last
+        // n + 1 values of e = φ_g − θ_a (c_g = 1.2/n); R_d of §5.4.
+        const bool seed = c_.drift_measurement == DriftMeasurement::kSeed;
+        const Eigen::Vector2d y = seed ? Eigen::Vector2d(e12 * in.gyro - in.rate) : slope(n);
+        const double c_g = seed ? 1.0 : 1.2 / n;
+        const Eigen::Matrix3d& sa = c_.angle.sigma_accel;
+        const Eigen::Matrix3d& sw = c_.angle.sigma_gyro;
+        const Eigen::Matrix2d r =
+            c_.kappa_r * (foaw_slope_variance_factor(c_.fit, n, t) * j * sa * j.transpose() +
+                          c_g * e12 * sw * e12.transpose());
+        if (body_) {
+          kalman::KalmanWorkspace<3, 2> ws;
+          EXPECT_TRUE(ws.update(xd_, pd_, y, e12, r));
+        } else {
+          kalman::KalmanWorkspace<2, 2> ws;
+          Eigen::Vector2d x = xd_.head<2>();
+          Eigen::Matrix2d p = pd_.topLeftCorner<2, 2>();
+          EXPECT_TRUE(ws.update(x, p, y, Eigen::Matrix2d::Identity(), r));
+          xd_.head<2>() = x;
+          pd_.topLeftCorner<2, 2>() = p;
+        }
+      }
+      // ω_corr with E_12 ω_corr = x̂_d and no yaw part (§5.5).
+      if (body_) {
+        omega_corr = xd_;
+        p_d = e12 * pd_ * e12.transpose();
+      } else {
+        const Eigen::Matrix3d e_inv = rot::euler_rate_matrix_inverse<double>(theta_bar);
+        omega_corr = e_inv.leftCols<2>() * xd_.head<2>();
+        p_d = pd_.topLeftCorner<2, 2>();
+      }
+      out.drift = body_ ? Eigen::Vector2d(e12 * xd_) : Eigen::Vector2d(xd_.head<2>());
+    }
+    // F3 (§5.5, exact propagation §13.2).
+    const Eigen::Vector3d omega_c = in.gyro - omega_corr;
+    Eigen::Vector3d theta;
+    if (seed_euler_) {  // the seed's θ⁺ = θ + T E(θ̄) ω_c, pitch held within ±89° (§1.2)
+      theta = euler_ + t * e * omega_c;
+      theta(0) = rot::wrap_angle(theta(0));
+      theta(1) = std::clamp(theta(1), -rot::kMaxPitch, rot::kMaxPitch);
+      theta(2) = rot::wrap_angle(theta(2));
+      q_ = rot::euler_to_quaternion<double>(theta);
+    } else {
+      q_ = rot::propagate_attitude<double>(q_, omega_c, t);
+      theta = rot::quaternion_to_euler<double>(q_);
+    }
+    Eigen::Matrix2d q_theta = (e * c_.angle.sigma_gyro * e.transpose()).topLeftCorner<2, 2>() + p_d;
+    q_theta.diagonal().array() += c_.angle.sigma_floor * c_.angle.sigma_floor;
+    p_ += t * t * q_theta;
+    out.gamma_theta = standard ? true : qri;
+    if (out.gamma_theta) {
+      const Eigen::Vector2d y = rot::tilt_from_specific_force<double>(in.accel);
+      kalman::KalmanWorkspace<2, 2> ws;
+      ws.innovation() << rot::wrap_angle(y(0) - theta(0)), y(1) - theta(1);
+      const double qs = c_.angle.sigma_qs / g;
+      Eigen::Matrix2d r = j * c_.angle.sigma_accel * j.transpose();
+      r.diagonal().array() += qs * qs;
+      Eigen::Vector2d x = theta.head<2>();
+      EXPECT_TRUE(ws.update_with_innovation(x, p_, Eigen::Matrix2d::Identity(), r));
+      out.nis = ws.nis();
+      theta(0) = rot::wrap_angle(x(0));
+      const double pitch_limit = seed_euler_ ? rot::kMaxPitch : std::numbers::pi / 2;
+      theta(1) = std::clamp(x(1), -pitch_limit, pitch_limit);
+      q_ = rot::euler_to_quaternion<double>(theta);  // same yaw, corrected roll and pitch
+    }
+    euler_ = theta;
+    out.q = q_;
+    out.euler = theta;
+    out.p_theta = p_;
+    out.p_drift = p_d;
+    return out;
+  }
+
+ private:
+  // φ_g (trapezoidal, §5.4) and the buffer of e = φ_g − θ_a over the current QRI = 1 run, newest
+  // last, at most N + 1 values (§4.2 buffer rule).
+  void push_window_sample(const HybridInput& in, const Eigen::Matrix<double, 2, 3>& e12, bool qri) {
+    const Eigen::Vector2d r12 = e12 * in.gyro;
+    if (!qri) {
+      e_.clear();
+      return;
+    }
+    Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(in.accel);
+    if (e_.empty()) {
+      phi_ = tilt;
+    } else {
+      phi_ += 0.5 * c_.period * (r12 + last_r12_);
+      tilt(0) = last_tilt_(0) + rot::wrap_angle(tilt(0) - last_tilt_(0));
+    }
+    last_r12_ = r12;
+    last_tilt_ = tilt;
+    e_.push_back(phi_ - tilt);
+    if (static_cast<int>(e_.size()) > std::max(2, c_.window_cap + 1)) e_.erase(e_.begin());
+  }
+  // Least-squares slope of the newest n + 1 values of e against time (−i·T for the i-th newest).
+  Eigen::Vector2d slope(int n) const {
+    Eigen::MatrixXd a(n + 1, 2);
+    Eigen::MatrixXd y(n + 1, 2);
+    for (int i = 0; i <= n; ++i) {
+      a.row(i) << 1.0, -i * c_.period;
+      y.row(i) = e_[e_.size() - 1 - i].transpose();
+    }
+    const Eigen::MatrixXd beta = a.colPivHouseholderQr().solve(y);
+    return beta.row(1).transpose();
+  }
+
+  HybridConfig c_;
+  Eigen::Quaterniond q_;
+  Eigen::Matrix2d p_;
+  Eigen::Vector3d xd_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d pd_;
+  Eigen::Vector3d euler_;  // the state in the seed's Euler-angle propagation
+  bool seed_euler_ = false;
+  bool body_ = false;
+  std::vector<Eigen::Vector2d> e_;
+  Eigen::Vector2d phi_ = Eigen::Vector2d::Zero(), last_r12_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d last_tilt_ = Eigen::Vector2d::Zero();
+};
+
+struct Case {
+  const char* name;
+  HybridMode mode;
+  DriftState state;
+  bool window;  // an external window drives F2
+  DriftMeasurement measurement;
+  Propagation propagation = Propagation::kExact;
+};
+
+class HybridReference : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HybridReference, EstimatorAgreesWithThePlainImplementation) {
+  const Case& k = GetParam();
+  test::GaitScenario s;
+  s.duration = 40.0;   // 8000 samples, ~130 QRI runs
+  s.sway_roll = 0.35;  // large enough that E, J and the yaw coupling matter
+  s.sway_pitch = 0.25;
+  const std::vector<test::GaitSample> gait = test::generate_gait(s);
+
+  HybridConfig c;
+  c.mode = k.mode;
+  c.internal_window = false;
+  c.drift_measurement = k.measurement;
+  c.angle.propagation = k.propagation;
+  c.drift.state = k.state;
+  c.drift.q_d = s.drift_q;
+  c.drift.p_max = 1e-3;
+  c.angle.sigma_accel = Eigen::Matrix3d::Identity() * s.sigma_accel * s.sigma_accel;
+  c.angle.sigma_gyro = Eigen::Matrix3d::Identity() * s.sigma_gyro * s.sigma_gyro;
+  c.angle.sigma_gyro(2, 2) *= 4.0;  // not isotropic: E Σ_ω Eᵀ has off-diagonal terms
+  c.angle.gravity = s.gravity;
+  const Eigen::Vector3d euler0(0.1, -0.2, 0.3), bias0(0.01, -0.02, 0.005);
+  HybridOrientationEstimator est(c);
+  est.initialize(euler0, k.mode == HybridMode::kStandard ? Eigen::Vector3d::Zero() : bias0);
+  ReferenceHybrid ref(c, euler0, k.mode == HybridMode::kStandard ? Eigen::Vector3d::Zero() : bias0);
+
+  GravityMonitorConfig mc;
+  mc.gyro_gate = 4.0;  // the sway peaks at ~1.8 rad/s
+  GravityMonitor f1(mc);
+  int run = 0, updates = 0, drift_updates = 0;
+  double worst_q = 0.0, worst_p = 0.0, worst_nis = 0.0, worst_drift = 0.0;
+  for (std::size_t i = 1; i < gait.size(); ++i) {
+    const test::GaitSample& d = gait[i];
+    const auto& m = f1.step(d.accel, &d.gyro);
+    HybridInput in;
+    in.gyro = d.gyro;
+    in.accel = d.accel;
+    in.qri = m.qri;
+    in.gamma_f = m.gamma_f;
+    run = m.qri ? run + 1 : 0;
+    if (k.window) {
+      in.window_given = true;
+      // A window that sometimes overruns the QRI run (the estimator must reject those).
+      in.window = (i % 7 == 0) ? run : std::min(run - 1, 60);
+      in.gamma_aew = in.window >= 25;
+      in.rate = (d.euler - gait[i - 1].euler).head<2>() / c.period;
+    }
+    const HybridOutput& o = est.step(in);
+    const ReferenceOutput r = ref.step(in);
+    ASSERT_EQ(o.gamma_theta, r.gamma_theta) << i;
+    ASSERT_EQ(o.gamma_d, r.gamma_d) << i;
+    const Eigen::Vector4d rq = rot::to_wxyz<double>(r.q);
+    worst_q = std::max(worst_q, (o.quaternion - rq).cwiseAbs().maxCoeff());
+    worst_p = std::max(worst_p, (o.p_theta - r.p_theta).cwiseAbs().maxCoeff() / r.p_theta.norm());
+    worst_drift = std::max({worst_drift, (o.drift - r.drift).cwiseAbs().maxCoeff(),
+                            (o.p_drift - r.p_drift).cwiseAbs().maxCoeff()});
+    if (r.gamma_theta) {
+      worst_nis = std::max(worst_nis, std::abs(o.nis - r.nis) / std::max(1.0, r.nis));
+      ++updates;
+    }
+    drift_updates += r.gamma_d;
+    ASSERT_LT((o.euler - r.euler).cwiseAbs().maxCoeff(), 1e-9) << i;
+  }
+  // Rounding only: measured ≤ 3e-13 over the 8000 steps.
+  EXPECT_LT(worst_q, 1e-10);
+  EXPECT_LT(worst_p, 1e-10);
+  EXPECT_LT(worst_nis, 1e-10);
+  EXPECT_LT(worst_drift, 1e-10);
+  EXPECT_GT(updates, 2000);
+  if (k.window) {
+    EXPECT_GT(drift_updates, 500);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, HybridReference,
+    ::testing::Values(Case{"HybridNoWindow", HybridMode::kHybrid, DriftState::kEulerRate, false,
+                           DriftMeasurement::kWindow},
+                      Case{"HybridSeedMeasurement", HybridMode::kHybrid, DriftState::kEulerRate,
+                           true, DriftMeasurement::kSeed},
+                      Case{"HybridWindowSlope", HybridMode::kHybrid, DriftState::kEulerRate, true,
+                           DriftMeasurement::kWindow},
+                      Case{"HybridBodyBias", HybridMode::kHybrid, DriftState::kBodyBias, true,
+                           DriftMeasurement::kWindow},
+                      Case{"Standard", HybridMode::kStandard, DriftState::kEulerRate, false,
+                           DriftMeasurement::kWindow},
+                      Case{"SeedEulerPropagation", HybridMode::kHybrid, DriftState::kEulerRate,
+                           true, DriftMeasurement::kWindow, Propagation::kEuler},
+                      Case{"StandardEulerPropagation", HybridMode::kStandard,
+                           DriftState::kEulerRate, false, DriftMeasurement::kWindow,
+                           Propagation::kEuler}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace fusegraph::hybrid

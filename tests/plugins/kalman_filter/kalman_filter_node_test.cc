@@ -1,0 +1,190 @@
+// kalman_filter plugin through a csv_source → kalman_filter → csv_sink graph: outputs against a
+// textbook KF written here (explicit inverse, standard covariance form), both input timings,
+// missing and NaN measurements, the continuous form against closed forms, and config errors.
+#include <Eigen/Dense>
+#include <random>
+
+#include "filter_test_util.hpp"
+
+namespace fusegraph::math_test {
+namespace {
+
+class KalmanFilterNodeTest : public TempDirTest {
+ protected:
+  // Random data: rows t, u, y1, y2; rows in `missing` have empty y; row 7 has a NaN in y1.
+  std::string write_input(int rows, std::vector<Eigen::Vector2d>& ys, std::vector<double>& us,
+                          std::vector<bool>& valid) {
+    std::mt19937_64 rng(31);
+    std::normal_distribution<double> n(0, 1);
+    std::ostringstream s;
+    s.precision(17);
+    s << "t,u,y1,y2\n";
+    for (int k = 0; k < rows; ++k) {
+      const double u = n(rng);
+      const Eigen::Vector2d y(n(rng), n(rng));
+      const bool ok = k != 0 && k % 5 != 3 && k != 7;
+      us.push_back(u);
+      ys.push_back(y);
+      valid.push_back(ok);
+      s << 0.01 * k << "," << u << ",";
+      if (k == 7) {
+        s << "nan," << y[1] << "\n";
+      } else if (ok) {
+        s << y[0] << "," << y[1] << "\n";
+      } else {
+        s << ",\n";
+      }
+    }
+    return file("in.csv", s.str());
+  }
+
+  std::string pipeline(const std::string& kf_params) const {
+    return "nodes:\n"
+           "  src: {type: csv_source, params: {path: in.csv, outputs: {u: {type: 'vector<1>', "
+           "columns: [u]}, y: {type: 'vector<2>', columns: [y1, y2]}}}}\n"
+           "  kf:\n    type: kalman_filter\n    params:\n" +
+           kf_params +
+           "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance, nis]}}\n"
+           "connections:\n"
+           "  - src.u -> kf.u\n  - src.y -> kf.y\n"
+           "  - kf.state -> out.state\n  - kf.covariance -> out.covariance\n"
+           "  - kf.nis -> out.nis\n";
+  }
+};
+
+const char* kModel =
+    "      Phi: [[0.9, 0.1, 0.0], [-0.05, 0.95, 0.02], [0.0, 0.1, 0.8]]\n"
+    "      Gamma: [[0.0], [0.1], [0.5]]\n"
+    "      H: [[1.0, 0.0, 0.5], [0.0, 1.0, -0.3]]\n"
+    "      D: [[0.2], [0.0]]\n"
+    "      d: [0.1, -0.4]\n"
+    "      Q: [[0.01, 0.002, 0.0], [0.002, 0.02, 0.0], [0.0, 0.0, 0.03]]\n"
+    "      R: [[0.3, 0.05], [0.05, 0.2]]\n"
+    "      x0: [1.0, -1.0, 0.5]\n"
+    "      P0: [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.5]]\n";
+
+TEST_F(KalmanFilterNodeTest, MatchesTextbookFilterForBothInputTimings) {
+  std::vector<Eigen::Vector2d> ys;
+  std::vector<double> us;
+  std::vector<bool> valid;
+  const int rows = 60;
+  write_input(rows, ys, us, valid);
+  Eigen::Matrix3d phi, q, p0;
+  phi << 0.9, 0.1, 0.0, -0.05, 0.95, 0.02, 0.0, 0.1, 0.8;
+  const Eigen::Vector3d gamma(0.0, 0.1, 0.5), x0(1.0, -1.0, 0.5);
+  Eigen::Matrix<double, 2, 3> h;
+  h << 1.0, 0.0, 0.5, 0.0, 1.0, -0.3;
+  const Eigen::Vector2d dm(0.2, 0.0), d(0.1, -0.4);
+  q << 0.01, 0.002, 0.0, 0.002, 0.02, 0.0, 0.0, 0.0, 0.03;
+  Eigen::Matrix2d r;
+  r << 0.3, 0.05, 0.05, 0.2;
+  p0 = Eigen::Vector3d(2.0, 1.0, 0.5).asDiagonal();
+
+  for (const std::string timing : {"previous", "current"}) {
+    SCOPED_TRACE(timing);
+    Graph g = build_graph(pipeline(std::string(kModel) + "      input_timing: " + timing + "\n"),
+                          dir_.string());
+    const RunSummary summary = g.run();
+    EXPECT_EQ(report_count(summary, "kf", "measurements_missing"),
+              std::count(valid.begin(), valid.end(), false));
+    const Table out = read_csv(path("out.csv"));
+    ASSERT_EQ(out.rows(), static_cast<size_t>(rows));
+    Eigen::Vector3d x = x0;
+    Eigen::Matrix3d p = p0;
+    for (int k = 0; k < rows; ++k) {
+      if (k > 0) {
+        const double u = timing == "previous" ? us[k - 1] : us[k];
+        x = phi * x + gamma * u;
+        p = phi * p * phi.transpose() + q;
+      }
+      double nis = std::nan("");
+      if (valid[k]) {
+        const Eigen::Vector2d e = ys[k] - (h * x + dm * us[k] + d);
+        const Eigen::Matrix2d s = h * p * h.transpose() + r;
+        const Eigen::Matrix<double, 3, 2> kg = p * h.transpose() * s.inverse();
+        x = x + kg * e;
+        p = (Eigen::Matrix3d::Identity() - kg * h) * p;
+        nis = e.dot(s.inverse() * e);
+      }
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_NEAR(out.at("state." + std::to_string(i))[k], x[i], 1e-9) << "k=" << k;
+        for (int j = 0; j < 3; ++j)
+          ASSERT_NEAR(out.at("covariance." + std::to_string(i) + std::to_string(j))[k], p(i, j),
+                      1e-9)
+              << k;
+      }
+      if (valid[k]) {
+        ASSERT_NEAR(out.at("nis")[k], nis, 1e-8 * std::max(1.0, nis)) << k;
+      } else {
+        ASSERT_TRUE(std::isnan(out.at("nis")[k])) << "no update, no NIS at k=" << k;
+      }
+    }
+  }
+}
+
+TEST_F(KalmanFilterNodeTest, ContinuousFormIsDiscretisedExactly) {
+  // Double integrator, T = 0.1, Q_c = diag(0, q): Φ = [1 T; 0 1], Γ = [T²/2; T],
+  // Q = q [T³/3 T²/2; T²/2 T]. With no measurement the covariance after one step is Φ P0 Φᵀ + Q.
+  file("in.csv", "t,u,y1,y2\n0,1.0,,\n0.1,2.0,,\n0.2,0.0,,\n");
+  const std::string yaml =
+      "nodes:\n"
+      "  src: {type: csv_source, params: {path: in.csv, outputs: {u: {type: 'vector<1>', "
+      "columns: [u]}, y: {type: 'vector<1>', columns: [y1]}}}}\n"
+      "  kf: {type: kalman_filter, params: {form: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]],\n"
+      "       C: [[1, 0]], sample_time: 0.1, Qc: [[0, 0], [0, 2.0]], R: [[1.0]], x0: [0, 0],\n"
+      "       P0: [[1, 0], [0, 1]]}}\n"
+      "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
+      "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
+      "              kf.covariance -> out.covariance]\n";
+  Graph g = build_graph(yaml, dir_.string());
+  g.run();
+  const Table out = read_csv(path("out.csv"));
+  const double t = 0.1, qd = 2.0;
+  Eigen::Matrix2d phi, q;
+  phi << 1, t, 0, 1;
+  q << t * t * t / 3, t * t / 2, t * t / 2, t;
+  q *= qd;
+  const Eigen::Vector2d gamma(t * t / 2, t);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d p = Eigen::Matrix2d::Identity();
+  const double u[] = {1.0, 2.0, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    if (k > 0) {
+      x = phi * x + gamma * u[k - 1];
+      p = phi * p * phi.transpose() + q;
+    }
+    EXPECT_NEAR(out.at("state.0")[k], x[0], 1e-14);
+    EXPECT_NEAR(out.at("state.1")[k], x[1], 1e-14);
+    EXPECT_NEAR(out.at("covariance.01")[k], p(0, 1), 1e-14);
+    EXPECT_NEAR(out.at("covariance.11")[k], p(1, 1), 1e-14);
+  }
+}
+
+TEST_F(KalmanFilterNodeTest, ConfigurationErrorsNameTheKey) {
+  file("in.csv", "t,u,y1,y2\n0,1,1,1\n");
+  auto expect_error = [&](const std::string& params, const std::string& key,
+                          const std::string& what) {
+    try {
+      build_graph(pipeline(params), dir_.string());
+      ADD_FAILURE() << "no error for " << params;
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("test.yaml:"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(key), std::string::npos) << msg;
+      EXPECT_NE(msg.find(what), std::string::npos) << msg;
+    }
+  };
+  const std::string base =
+      "      Phi: [[1, 0], [0, 1]]\n      Gamma: [[0], [1]]\n      H: [[1, 0], [0, 1]]\n"
+      "      R: [[1, 0], [0, 1]]\n";
+  expect_error(base + "      Q: [[1, 2], [2, 1]]\n", "Q", "positive definite");
+  expect_error(base + "      Q: [[1, 0.5], [0, 1]]\n", "Q", "symmetric");
+  expect_error(base + "      Q: [[1, 0], [0, 1]]\n      P0: [[1, 0], [0, -1]]\n", "P0",
+               "positive definite");
+  expect_error(base + "      Q: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n", "Q", "2x2");
+  expect_error(base + "      Q: [[1, 0], [0, 1]]\n      input_timing: later\n", "input_timing", "");
+  expect_error(base + "      Q: [[1, 0], [0, 1]]\n      Qx: 3\n", "Qx", "unknown");
+}
+
+}  // namespace
+}  // namespace fusegraph::math_test
