@@ -112,6 +112,7 @@ void BM_CsvWrite15Columns(benchmark::State& state) {
           .string();
   std::mt19937_64 rng(2);
   std::vector<std::vector<double>> rows;
+  rows.reserve(1000);
   for (int i = 0; i < 1000; ++i) rows.push_back(row(i, rng, true));
   fusegraph::CsvWriteOptions options;
   options.write_behind = state.range(1) != 0;

@@ -98,6 +98,7 @@ AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const Calibrati
   ceres::Problem problem;
   const int per = static_cast<int>(layout.residuals_per_pose());
   std::vector<double*> blocks;
+  blocks.reserve(params.size() + 1);
   for (auto& b : params) blocks.push_back(b.data());
   if (o.accel_misalignment) blocks.push_back(tri.data());
   for (const StaticPose& pose : poses) {

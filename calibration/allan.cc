@@ -1,6 +1,7 @@
 // Noise identification from the overlapping Allan deviation, ALGORITHM §3.5.
 #include <Eigen/Dense>
 #include <cmath>
+#include <numbers>
 
 #include "fusegraph/calibration/calibration.hpp"
 
@@ -40,7 +41,7 @@ std::vector<AllanPoint> overlapping_allan_deviation(const std::vector<double>& x
 AllanFit fit_allan(const std::vector<AllanPoint>& curve) {
   // Linear in (N², B'², K²) with basis (1/τ, 1, τ/3); the relative error of an AVAR point is
   // about 1/√(clusters per τ), so each equation is divided by σ²(τ) and weighted by that.
-  const double flicker = 2.0 * std::log(2.0) / M_PI;  // σ² plateau = (2 ln2/π) B²
+  const double flicker = 2.0 * std::log(2.0) / std::numbers::pi;  // σ² plateau = (2 ln2/π) B²
   const int rows = static_cast<int>(curve.size());
   Eigen::MatrixXd a(rows, 3);
   Eigen::VectorXd y(rows);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include "fusegraph/calibration/job.hpp"
 #include "fusegraph/params.hpp"
@@ -114,7 +115,7 @@ CalibrationJob load_calibration_job(const std::string& path) {
                                              "gyro gain's denominator",
                                              {"rad/s", "deg/s"});
   if (gyro_unit == "deg/s")
-    for (double& k : o.gyro_nominal) k *= 180.0 / M_PI;
+    for (double& k : o.gyro_nominal) k *= 180.0 / std::numbers::pi;
   if (!c.gyro.empty() && o.gyro_nominal.empty() && job.mode == CalibrationJob::Mode::kCalibrate) {
     nominal.fail("gyroscope", "missing required key: the gyroscope needs a nominal gain");
   }

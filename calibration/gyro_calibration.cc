@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "calibration_internal.hpp"
 
@@ -152,8 +153,8 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
   const std::size_t m = gyro.channels.size();
   GyroGainFit fit;
   // Known full turns (Ferraris-style protocol, [E]): the rotation over the segment is identity.
-  auto make_segment = [&](const Interval& span, Eigen::Vector3d u0, Eigen::Vector3d u1,
-                          bool full_turn) {
+  auto make_segment = [&](const Interval& span, const Eigen::Vector3d& u0,
+                          const Eigen::Vector3d& u1, bool full_turn) {
     TransitionResidual tr{
         nullptr,  {}, m, 1.0 / log.sample_rate, u0, u1, o.sigma_rotation, o.gyro_misalignment,
         full_turn};
@@ -235,7 +236,7 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
   sign_search();
   // A transition the gyro cannot explain at all (direction off by > 30° with the nominal gains)
   // is a cut in the log or a wrong pose: it is left out and counted.
-  const double limit = std::pow(2.0 * std::sin(0.5 * 30.0 * M_PI / 180.0), 2);
+  const double limit = std::pow(2.0 * std::sin(0.5 * 30.0 * std::numbers::pi / 180.0), 2);
   const std::size_t before = transitions.size();
   std::erase_if(transitions, [&](const TransitionResidual& tr) { return cost_of(tr, k) > limit; });
   fit.transitions_rejected = static_cast<int>(before - transitions.size());

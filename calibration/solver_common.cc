@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "calibration_internal.hpp"
 
@@ -72,7 +73,7 @@ std::size_t count_distinct_directions(const std::vector<StaticPose>& poses,
                                       const std::vector<std::array<double, 3>>& params,
                                       double t_ref) {
   std::vector<Eigen::Vector3d> dirs;
-  const double cos_limit = std::cos(20.0 * M_PI / 180.0);
+  const double cos_limit = std::cos(20.0 * std::numbers::pi / 180.0);
   for (const auto& p : poses) {
     Eigen::Vector3d v;
     for (int a = 0; a < 3; ++a) {
@@ -129,8 +130,7 @@ std::vector<std::array<double, 3>> block_stddevs(ceres::Problem& problem,
   for (std::size_t j = 0; j < m; ++j) {
     double c[9];
     if (!cov.GetCovarianceBlock(blocks[j], blocks[j], c)) continue;
-    for (int i = 0; i < 3; ++i)
-      out[j][static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, c[4 * i] * factor));
+    for (std::size_t i = 0; i < 3; ++i) out[j][i] = std::sqrt(std::max(0.0, c[4 * i] * factor));
   }
   return out;
 }

@@ -195,6 +195,7 @@ int compare(const CompareArgs& a) {
   };
   const int jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(runs.size())));
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<std::size_t>(jobs));
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   const double wall =

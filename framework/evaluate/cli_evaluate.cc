@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -82,7 +83,7 @@ std::string group_table(const std::vector<std::string>& recs,
     const ConfigPtr trials = load_yaml_file(index.string());  // JSON is YAML
     const ConfigPtr trial = trials->get(results[i].name);
     const ConfigPtr list = trial ? trial->get("groups") : nullptr;
-    const double rmse = results[i].errors.inclination.rms() * 180.0 / M_PI;
+    const double rmse = results[i].errors.inclination.rms() * 180.0 / std::numbers::pi;
     if (!list || !std::isfinite(rmse)) continue;
     for (const ConfigPtr& g : list->items) {
       auto& [sum, n] = groups[g->scalar];

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "fusegraph/calibration/calibration.hpp"
 #include "fusegraph/io/csv.hpp"
@@ -39,10 +40,11 @@ fusegraph::calib::CalibrationOptions imucal_options() {
   o.accel_axes = {0, 1, 2};
   o.accel_nominal = {200.0, 200.0, 200.0};  // counts per m/s² (±16 g range nominal ≈ 2048/g)
   o.gyro_axes = {0, 1, 2};
-  o.gyro_nominal = {16.4 * 180.0 / M_PI, 16.4 * 180.0 / M_PI, 16.4 * 180.0 / M_PI};  // per rad/s
-  o.gravity = 9.81;                // imucal's Ferraris calibration assumes 9.81
-  o.detector.init_duration = 2.0;  // the session starts with ~5 s at rest
-  o.detector.min_duration = 0.5;   // also the short rests before and after the turns
+  o.gyro_nominal = {16.4 * 180.0 / std::numbers::pi, 16.4 * 180.0 / std::numbers::pi,
+                    16.4 * 180.0 / std::numbers::pi};  // per rad/s
+  o.gravity = 9.81;                                    // imucal's Ferraris calibration assumes 9.81
+  o.detector.init_duration = 2.0;                      // the session starts with ~5 s at rest
+  o.detector.min_duration = 0.5;  // also the short rests before and after the turns
   // The parts x_rot, y_rot, z_rot (samples 5596–6900, 6901–7993, 7994–9413) are one full turn
   // each, about the vertical: only a known-turn constraint sees them.
   const double fs = 204.8;
@@ -96,7 +98,7 @@ TEST(CalibImucal, MatchesReferenceCalibration) {
   }
   for (int a = 0; a < 3; ++a) {
     const auto& c = gyr.channels[static_cast<std::size_t>(a)];
-    const double per_deg = c.gain * M_PI / 180.0;  // counts per deg/s
+    const double per_deg = c.gain * std::numbers::pi / 180.0;  // counts per deg/s
     const double err = per_deg / kKg[a] - 1.0;
     std::printf("  gyr %d: k %.4f counts/(deg/s) (ref %.4f, %+.3f %%), sign %+g\n", a, per_deg,
                 kKg[a], 100 * err, gyr.misalignment(a, a));

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include "calib_synthetic.hpp"
@@ -69,7 +70,7 @@ TEST(CalibJob, BatchGoesOnPastAFailingLogAndWritesLoadableFiles) {
   std::ofstream(dir.root() / "job.yaml") << kJob;
   const CalibrationJob job = load_calibration_job((dir.root() / "job.yaml").string());
   ASSERT_EQ(job.logs.size(), 3u);
-  EXPECT_NEAR(job.options.gyro_nominal[0], 16.4 * 180.0 / M_PI, 1e-9);
+  EXPECT_NEAR(job.options.gyro_nominal[0], 16.4 * 180.0 / std::numbers::pi, 1e-9);
   const auto outcomes = run_calibration_job(job, 2, false);
   ASSERT_EQ(outcomes.size(), 3u);
   int ok = 0;
@@ -198,7 +199,7 @@ TEST(CalibJob, NoiseModeWritesANoiseFile) {
     log.time.push_back(static_cast<double>(i) / 200.0);
     for (std::size_t j = 0; j < 3; ++j) {
       log.accel[j][i] = 202.0 * (0.02 * g(rng)) + (j == 2 ? 1980.0 : 0.0);
-      log.gyro[j][i] = 16.4 * 180.0 / M_PI * (0.004 * g(rng));
+      log.gyro[j][i] = 16.4 * 180.0 / std::numbers::pi * (0.004 * g(rng));
     }
   }
   write_log(log, dir.root() / "logs/static.csv");

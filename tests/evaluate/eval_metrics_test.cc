@@ -1,6 +1,7 @@
 // Evaluation metrics against closed forms (framework/evaluate, data/README.md BROAD metric).
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 
 #include "fusegraph/eval/metrics.hpp"
@@ -9,7 +10,7 @@
 namespace fusegraph::eval {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Quaterniond about(const Eigen::Vector3d& axis, double angle) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized()));

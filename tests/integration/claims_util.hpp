@@ -20,6 +20,7 @@ class Columns {
   Columns(const std::string& path, const std::vector<std::string>& names) : names_(names) {
     CsvReader in(path);
     std::vector<int> index;
+    index.reserve(names.size());
     for (const std::string& n : names) index.push_back(in.column(n));
     in.select(index);
     data_.resize(names.size());

@@ -108,7 +108,7 @@ TEST_F(Cli, PluginsListsTypesAndDescribesOne) {
   }
   Result one = run("plugins gain");
   ASSERT_EQ(one.status, 0) << one.err;
-  EXPECT_NE(one.out.find("k"), std::string::npos);
+  EXPECT_NE(one.out.find('k'), std::string::npos);
   EXPECT_NE(one.out.find("default [1]"), std::string::npos) << one.out;
   Result unknown = run("plugins no_such_type");
   EXPECT_NE(unknown.status, 0);

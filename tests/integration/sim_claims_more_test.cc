@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <numbers>
 
 #include "claims_util.hpp"
 #include "fusegraph/eval/trial.hpp"
@@ -148,7 +149,8 @@ TEST(SimClaimsMore, C3DriftEstimateTracksTheTrueEulerRateDrift) {
           .errors.inclination.rms();
   std::printf(
       "C3 x̂_d RMSE %.3e rad/s, uncompensated %.3e; inclination RMSE hybrid %.3f°, B3 %.3f°\n",
-      compensated, uncompensated, hybrid_incl * 180 / M_PI, b3_incl * 180 / M_PI);
+      compensated, uncompensated, hybrid_incl * 180 / std::numbers::pi,
+      b3_incl * 180 / std::numbers::pi);
   // Measured 7.02e-3 rad/s (toy 1–3e-3; with forgetting off 1.2e-3, see C7); asked < 8.5e-3.
   EXPECT_LT(compensated, 8.5e-3);
   // Measured 0.40 of the uncompensated 1.78e-2 rad/s; asked < 0.5.

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <numbers>
 
 #include "claims_util.hpp"
 #include "fusegraph/eval/trial.hpp"
@@ -17,7 +18,7 @@ namespace {
 using testing::Columns;
 using testing::estimate_path;
 
-constexpr double kDeg = 180.0 / M_PI;
+constexpr double kDeg = 180.0 / std::numbers::pi;
 
 double inclination_rmse_deg(const std::string& estimate, const std::string& truth) {
   return eval::evaluate_trial(estimate, truth).errors.inclination.rms() * kDeg;
@@ -164,7 +165,7 @@ TEST(SimClaimsSweep, C8GyroOnlyDriftsAccelOnlyIsCorruptedByDynamicsFusedIsBest) 
                     {"quaternion.w", "quaternion.x", "quaternion.y", "quaternion.z"});
     EXPECT_EQ(e.rows(), truth.rows());
     eval::RunningRms first, later, quasi_static, dynamic;
-    const std::size_t n = truth.rows(), ten_s = 10 * 200;
+    const std::size_t n = truth.rows(), ten_s = std::size_t{10} * 200;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Quaterniond q(e["quaternion.w"][i], e["quaternion.x"][i], e["quaternion.y"][i],
                                  e["quaternion.z"][i]);

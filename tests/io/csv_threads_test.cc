@@ -45,6 +45,7 @@ Trace trace(const std::string& path, CsvReadOptions opt, const std::vector<std::
   try {
     CsvReader r(path, opt);
     std::vector<int> sel;
+    sel.reserve(cols.size());
     for (const auto& c : cols) sel.push_back(r.column(c));
     r.select(sel);
     while (r.next()) {

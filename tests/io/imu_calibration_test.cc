@@ -122,7 +122,7 @@ TEST(CalibFormat, RoundTripIsExact) {
 
 TEST(CalibFormat, SaveIsAtomicAndLoads) {
   const fusegraph::test_support::TempDir tmp("fusegraph_calib_format");
-  const fs::path dir = tmp.root();
+  const fs::path& dir = tmp.root();
   const fs::path file = dir / "imu.yaml";
   const ImuCalibration cal = seed_calibration();
   fusegraph::save_imu_calibration(cal, file.string());
@@ -228,7 +228,7 @@ TEST(NoiseFormat, RoundTripAndErrors) {
   n.accelerometer = ImuNoise::Accelerometer{1.1e-3, 1.5e-2, 2.2e-4, 3.3e-5};
   n.gyroscope = ImuNoise::Gyroscope{8.7e-5, 1.2e-3, 1.0e-5, 2.0e-6, 4.0e-12};
   const fusegraph::test_support::TempDir tmp("fusegraph_calib_format");
-  const fs::path dir = tmp.root();
+  const fs::path& dir = tmp.root();
   const fs::path file = dir / "noise.yaml";
   fusegraph::save_imu_noise(n, file.string());
   const ImuNoise m = fusegraph::load_imu_noise(file.string());

@@ -3,6 +3,7 @@
 // samples the specific force is gravity plus at most the configured micro-acceleration.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 
 #include "fusegraph/math/rotation.hpp"
@@ -43,8 +44,8 @@ Eigen::Quaterniond integrate_rk4(const Trajectory& traj, double t0, double t1, d
 TEST(SimPhysics, WalkingBodyRateIntegratesToTheOrientation) {
   WalkingMotionConfig c;
   c.duration = 30.0;
-  c.sway_roll = 5.0 * M_PI / 180;
-  c.yaw_amplitude = 60.0 * M_PI / 180;
+  c.sway_roll = 5.0 * std::numbers::pi / 180;
+  c.yaw_amplitude = 60.0 * std::numbers::pi / 180;
   c.yaw_period = 10.0;
   const WalkingTrajectory traj(c, 7);
   const Eigen::Quaterniond q_end = integrate_rk4(traj, 0.0, 30.0, 1e-3);
@@ -55,8 +56,8 @@ TEST(SimPhysics, WalkingBodyRateIntegratesToTheOrientation) {
 
 TEST(SimPhysics, WalkingBodyRateEqualsInverseEulerRateMatrixTimesEulerRates) {
   WalkingMotionConfig c;
-  c.sway_roll = 20.0 * M_PI / 180;  // large angles: the E⁻¹ coupling terms matter
-  c.sway_pitch = 25.0 * M_PI / 180;
+  c.sway_roll = 20.0 * std::numbers::pi / 180;  // large angles: the E⁻¹ coupling terms matter
+  c.sway_pitch = 25.0 * std::numbers::pi / 180;
   const WalkingTrajectory traj(c, 3);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> time(0.0, c.duration);

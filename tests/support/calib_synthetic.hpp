@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -55,8 +56,12 @@ inline Truth triad_truth() {
 // Pose sequence: the six faces (±g on every axis) followed by random tilts.
 inline std::vector<Eigen::Quaterniond> poses(int count, std::mt19937& rng) {
   std::vector<Eigen::Quaterniond> out;
-  const Eigen::Vector3d faces[6] = {{0, 0, 0},         {M_PI, 0, 0},     {M_PI / 2, 0, 0},
-                                    {-M_PI / 2, 0, 0}, {0, M_PI / 2, 0}, {0, -M_PI / 2, 0}};
+  const Eigen::Vector3d faces[6] = {{0, 0, 0},
+                                    {std::numbers::pi, 0, 0},
+                                    {std::numbers::pi / 2, 0, 0},
+                                    {-std::numbers::pi / 2, 0, 0},
+                                    {0, std::numbers::pi / 2, 0},
+                                    {0, -std::numbers::pi / 2, 0}};
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < count; ++i) {
     Eigen::Vector3d rv;
@@ -108,7 +113,7 @@ inline fusegraph::calib::ImuLog generate(const Truth& t) {
   const int hold = static_cast<int>(t.hold_s * t.rate), move = static_cast<int>(t.move_s * t.rate);
   for (std::size_t b = 0; b < t.temperatures.size(); ++b) {
     for (int p = 0; p < t.poses_per_temperature; ++p) {
-      const Eigen::Quaterniond target =
+      const Eigen::Quaterniond& target =
           pose[static_cast<std::size_t>((p + 1) % t.poses_per_temperature)];
       const Eigen::AngleAxisd delta(q.conjugate() * target);  // body-frame rotation vector φ
       const Eigen::Vector3d phi = delta.angle() * delta.axis();

@@ -26,7 +26,7 @@ TempDir::~TempDir() {
 std::string TempDir::path(const std::string& name) const { return (dir_ / name).string(); }
 
 std::string TempDir::write(const std::string& name, const std::string& content) const {
-  const std::string p = path(name);
+  std::string p = path(name);
   std::ofstream out(p, std::ios::binary);
   out << content;
   if (!out.flush()) throw std::runtime_error("cannot write " + p);

@@ -27,7 +27,7 @@ ConfigPtr parse_override_value(const std::string& text, const std::string& label
 bool split_connection(const std::string& s, std::string part[4]) {
   const auto arrow = s.find("->");
   if (arrow == std::string::npos) return false;
-  auto trim = [](std::string x) {
+  auto trim = [](const std::string& x) {
     const auto b = x.find_first_not_of(" \t");
     const auto e = x.find_last_not_of(" \t");
     return b == std::string::npos ? std::string() : x.substr(b, e - b + 1);

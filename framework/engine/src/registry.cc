@@ -80,7 +80,7 @@ std::string Registry::incompatibility(const PluginManifest& manifest) {
 }
 
 void Registry::add(const PluginManifest* m, const std::string& origin,
-                   std::shared_ptr<Library> lib) {
+                   const std::shared_ptr<Library>& lib) {
   for (std::uint32_t i = 0; i < m->entry_count; ++i) {
     const NodeEntry& e = m->entries[i];
     if (!e.type || !e.create || !e.destroy) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <stdexcept>
 
 #include "fusegraph/io/csv.hpp"
@@ -11,18 +12,13 @@
 namespace fusegraph::eval {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
+constexpr double kDeg = 180.0 / std::numbers::pi;
 
 /// Prefixes p such that every `p<suffix>` is in the header.
 std::vector<std::string> groups(const CsvReader& in, const std::vector<std::string>& suffixes) {
   std::vector<std::string> found;
   for (const std::string& name : in.header()) {
-    if (!ends_with(name, suffixes[0])) continue;
+    if (!name.ends_with(suffixes[0])) continue;
     const std::string prefix = name.substr(0, name.size() - suffixes[0].size());
     bool all = true;
     for (const std::string& s : suffixes) all = all && in.find_column(prefix + s) >= 0;
@@ -41,7 +37,7 @@ std::string join(const std::vector<std::string>& v) {
 std::string find_scalar(const CsvReader& in, const std::string& name, const std::string& what) {
   std::vector<std::string> found;
   for (const std::string& h : in.header()) {
-    if (h == name || ends_with(h, "." + name)) found.push_back(h);
+    if (h == name || h.ends_with("." + name)) found.push_back(h);
   }
   if (found.size() > 1) {
     throw std::runtime_error(in.path() + ": several " + what + " columns (" + join(found) +
@@ -55,7 +51,7 @@ std::string find_scalar(const CsvReader& in, const std::string& name, const std:
 std::string recording_name(const std::string& recording) {
   std::string name = std::filesystem::path(recording).filename().string();
   for (const char* ext : {".csv.gz", ".csv"}) {
-    if (ends_with(name, ext)) return name.substr(0, name.size() - std::string(ext).size());
+    if (name.ends_with(ext)) return name.substr(0, name.size() - std::string(ext).size());
   }
   return name;
 }
@@ -78,7 +74,7 @@ TrialResult evaluate_trial(const std::string& estimate_csv, const std::string& t
                            const EvaluationOptions& options) {
   TrialResult r;
   r.name = recording_name(truth_csv);
-  if (ends_with(r.name, "_truth")) r.name.resize(r.name.size() - 6);
+  if (r.name.ends_with("_truth")) r.name.resize(r.name.size() - 6);
   r.estimate_path = estimate_csv;
   r.truth_path = truth_csv;
   r.nis = NisStatistics(options.nis_dof, options.confidence);
@@ -283,7 +279,7 @@ std::vector<std::string> find_recordings(const std::vector<std::string>& data) {
   std::vector<std::string> out;
   auto is_recording = [](const std::filesystem::path& p) {
     const std::string n = p.filename().string();
-    return (ends_with(n, ".csv") || ends_with(n, ".csv.gz")) && !ends_with(n, "_truth.csv") &&
+    return (n.ends_with(".csv") || n.ends_with(".csv.gz")) && !n.ends_with("_truth.csv") &&
            n.find("__") == std::string::npos;
   };
   for (const std::string& d : data) {

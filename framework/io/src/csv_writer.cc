@@ -34,11 +34,6 @@ constexpr std::size_t kRowBlocks = 3;      // one being filled, one queued, one 
 constexpr std::size_t kBlockValues = std::size_t{1} << 13;       // doubles per block (64 KiB)
 constexpr std::int64_t kWritebackBytes = std::int64_t{8} << 20;  // start write-back this often
 
-bool ends_with(const std::string& s, std::string_view suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix.data(), suffix.size()) == 0;
-}
-
 std::string quoted_if_needed(const std::string& name, char delimiter) {
   if (name.find_first_of(std::string{delimiter, '"', '\n', '\r'}) == std::string::npos &&
       (name.empty() || (name.front() != ' ' && name.back() != ' '))) {
@@ -297,7 +292,7 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
       w.fail("cannot create the temporary file", err);
     }
   }
-  if (ends_with(path, ".gz")) {
+  if (path.ends_with(".gz")) {
     const int level = options.gzip_level < 1 || options.gzip_level > 9 ? 6 : options.gzip_level;
     const int gz_fd = ::dup(w.fd);  // gzclose closes its descriptor; keep ours for fsync
     const std::string mode = "wb" + std::to_string(level);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "fusegraph/sim/signals.hpp"
@@ -16,12 +17,9 @@ Eigen::Quaterniond about(const Eigen::Vector3d& axis, double angle) {
 /// The six faces: the sensor axis ±z, ±x, ±y pointing up (R·axis = e_z).
 std::vector<Eigen::Quaterniond> faces() {
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
-  return {Eigen::Quaterniond::Identity(),
-          about(x, M_PI),
-          about(y, -M_PI / 2),
-          about(y, M_PI / 2),
-          about(x, M_PI / 2),
-          about(x, -M_PI / 2)};
+  return {Eigen::Quaterniond::Identity(),  about(x, std::numbers::pi),
+          about(y, -std::numbers::pi / 2), about(y, std::numbers::pi / 2),
+          about(x, std::numbers::pi / 2),  about(x, -std::numbers::pi / 2)};
 }
 
 Eigen::Quaterniond random_orientation(std::mt19937_64& rng) {
@@ -47,7 +45,7 @@ CalibrationTrajectory::CalibrationTrajectory(const CalibrationSessionConfig& con
     throw std::invalid_argument("calibration session: hold and rotation_time must be > 0");
   }
   std::mt19937_64 rng = make_stream(seed, 10);
-  std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+  std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
   std::normal_distribution<double> n(0.0, 1.0);
 
   double t = 0.0;
@@ -134,7 +132,7 @@ Eigen::Vector3d CalibrationTrajectory::world_acceleration(double t) const {
   const SessionSegment& s = segment_at(t);
   if (s.kind == SessionSegment::Kind::kStatic || t >= s.end) return Eigen::Vector3d::Zero();
   const double tau = std::clamp((t - s.start) / (s.end - s.start), 0.0, 1.0);
-  return config_.rotation_accel * std::sin(2.0 * M_PI * tau) * s.accel_direction;
+  return config_.rotation_accel * std::sin(2.0 * std::numbers::pi * tau) * s.accel_direction;
 }
 
 bool CalibrationTrajectory::quasi_static(double t) const {

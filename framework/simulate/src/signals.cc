@@ -1,5 +1,7 @@
 #include "fusegraph/sim/signals.hpp"
 
+#include <numbers>
+
 namespace fusegraph::sim {
 
 HarmonicSum HarmonicSum::multisine(double std_dev, double f_lo, double f_hi, int count,
@@ -7,12 +9,12 @@ HarmonicSum HarmonicSum::multisine(double std_dev, double f_lo, double f_hi, int
   HarmonicSum sum;
   if (std_dev <= 0.0 || count <= 0) return sum;
   std::uniform_real_distribution<double> frequency(f_lo, f_hi);
-  std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * std::numbers::pi);
   std::uniform_real_distribution<double> weight(0.5, 1.0);
   std::vector<Harmonic> terms(static_cast<std::size_t>(count));
   double power = 0.0;  // time-average of the square: Σ a²/2
   for (Harmonic& h : terms) {
-    h.omega = 2.0 * M_PI * frequency(rng);
+    h.omega = 2.0 * std::numbers::pi * frequency(rng);
     h.phase = phase(rng);
     h.amplitude = weight(rng);
     power += 0.5 * h.amplitude * h.amplitude;

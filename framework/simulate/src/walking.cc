@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "fusegraph/math/rotation.hpp"
@@ -9,7 +10,7 @@
 namespace fusegraph::sim {
 namespace {
 
-constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 /// Rotation by `angle` about a unit axis, and its derivative for a rate `rate` of the angle.
 Eigen::Quaterniond axis_quaternion(const Eigen::Vector3d& axis, double angle) {
@@ -141,8 +142,8 @@ Eigen::Vector3d WalkingTrajectory::world_acceleration(double t) const {
   // Heel strike: a half-sine pulse, mostly upward with a braking component.
   if (c.strike_amplitude > 0.0 && t >= c.strike_start &&
       t < c.strike_start + config_.heel_strike_duration) {
-    const double pulse =
-        c.strike_amplitude * std::sin(M_PI * (t - c.strike_start) / config_.heel_strike_duration);
+    const double pulse = c.strike_amplitude * std::sin(std::numbers::pi * (t - c.strike_start) /
+                                                       config_.heel_strike_duration);
     a += pulse * (up - 0.3 * forward);
   }
   return a;

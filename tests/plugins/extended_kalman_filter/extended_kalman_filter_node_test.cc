@@ -19,7 +19,6 @@ using ekf::OrientationEkf;
 using ekf::OrientationModel;
 using ekf::SixStateEkf;
 using ekf::SixStateModel;
-constexpr double kPi = std::numbers::pi;
 constexpr double kG = 9.81;
 
 // The seed's explicit A_ηp (slide "Φ", ALGORITHM §6.2), transcribed as printed.

@@ -34,7 +34,7 @@ class HybridPlugins : public ::testing::Test {
 
   // t, gx, gy, gz, ax, ay, az (one NaN accel cell every `nan_every` rows, 0 = none).
   std::string write_log(const std::vector<test::GaitSample>& data, int nan_every = 0) const {
-    const std::string p = path("log.csv");
+    std::string p = path("log.csv");
     std::ofstream f(p);
     f.precision(17);
     f << "t,gx,gy,gz,ax,ay,az\n";

@@ -47,7 +47,7 @@ HybridConfig hybrid_for(const GaitScenario& s, HybridMode mode) {
   return c;
 }
 
-RunResult run(const std::vector<GaitSample>& data, const GaitScenario& s, HybridConfig hc,
+RunResult run(const std::vector<GaitSample>& data, const GaitScenario& s, const HybridConfig& hc,
               bool corrupt = false) {
   GravityMonitor f1(monitor_for(s));
   HybridOrientationEstimator est(hc);

@@ -107,7 +107,7 @@ double q_prime(double lambda_f) { return kQd + (1.0 - lambda_f) * kFo * kQd; }
 Mat2 mare_fixed_point(double lambda, double qp, const Mat2& r) {
   Mat2 v = qp / lambda * Mat2::Identity() + r;
   for (int i = 0; i < 200000; ++i) {
-    const Mat2 next = v + qp * Mat2::Identity() - lambda * v * (v + r).inverse() * v;
+    Mat2 next = v + qp * Mat2::Identity() - lambda * v * (v + r).inverse() * v;
     if ((next - v).cwiseAbs().maxCoeff() < 1e-16) return next;
     v = next;
   }

@@ -60,6 +60,9 @@ class FUSEGRAPH_API Ports {
     bool optional = false;  // an input that may be left unconnected (reads valid = false)
   };
 
+  // The names are sinks, moved into the declaration; clang-tidy 14 cannot see the move through a
+  // call that depends on N and reports a copy.
+  // NOLINTBEGIN(performance-unnecessary-value-param)
   template <int N>
   void input(std::string name, const PortType& type, InputPort<N>& port, std::string description) {
     add(std::move(name), type, &port, nullptr, N, std::move(description));
@@ -76,6 +79,7 @@ class FUSEGRAPH_API Ports {
               std::string description) {
     add(std::move(name), type, nullptr, &port, N, std::move(description));
   }
+  // NOLINTEND(performance-unnecessary-value-param)
 
   const std::vector<Declared>& inputs() const { return inputs_; }
   const std::vector<Declared>& outputs() const { return outputs_; }

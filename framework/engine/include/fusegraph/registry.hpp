@@ -80,7 +80,7 @@ class FUSEGRAPH_API Registry {
   static std::string incompatibility(const PluginManifest& m);
 
  private:
-  void add(const PluginManifest* m, const std::string& origin, std::shared_ptr<Library> lib);
+  void add(const PluginManifest* m, const std::string& origin, const std::shared_ptr<Library>& lib);
   std::vector<std::unique_ptr<NodeTypeInfo>> types_;
   std::vector<std::string> failures_;
   std::vector<std::string> loaded_paths_;

@@ -225,7 +225,7 @@ class KalmanWorkspace {
   bool update_rows(StateVector& x, StateMatrix& p, const Eigen::MatrixBase<DH>& h,
                    const Eigen::MatrixBase<DR>& r, RowMask mask) {
     static_assert(M != Eigen::Dynamic, "row-switched updates need a fixed measurement size");
-    int idx[M > 0 ? M : 1];
+    int idx[M > 0 ? M : 1];  // NOLINT(bugprone-branch-clone): the arms agree only when M == 1
     int na = 0;
     for (int i = 0; i < M; ++i)
       if (mask & (RowMask{1} << i)) idx[na++] = i;

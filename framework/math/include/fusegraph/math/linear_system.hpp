@@ -82,7 +82,7 @@ inline Eigen::MatrixXd van_loan_process_noise(const Eigen::MatrixXd& a, const Ei
   const Eigen::MatrixXd g = matrix_exponential(m);
   const Eigen::MatrixXd phi = g.bottomRightCorner(n, n).transpose();
   Eigen::MatrixXd qd = phi * g.topRightCorner(n, n);
-  const Eigen::MatrixXd sym = 0.5 * (qd + qd.transpose());
+  Eigen::MatrixXd sym = 0.5 * (qd + qd.transpose());
   return sym;
 }
 

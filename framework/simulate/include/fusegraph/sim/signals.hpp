@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -50,8 +51,10 @@ class HarmonicSum {
 };
 
 /// The smooth 0 → 1 profile s(τ) = (1 − cos πτ)/2 on τ ∈ [0, 1] and its derivative ds/dτ.
-inline double smooth_step(double tau) { return 0.5 - 0.5 * std::cos(M_PI * tau); }
-inline double smooth_step_rate(double tau) { return 0.5 * M_PI * std::sin(M_PI * tau); }
+inline double smooth_step(double tau) { return 0.5 - 0.5 * std::cos(std::numbers::pi * tau); }
+inline double smooth_step_rate(double tau) {
+  return 0.5 * std::numbers::pi * std::sin(std::numbers::pi * tau);
+}
 
 /// Independent, reproducible RNG streams derived from one seed (splitmix64 of seed + stream), so
 /// that switching one error source on or off leaves the others' random numbers unchanged.

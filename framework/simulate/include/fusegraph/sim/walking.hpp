@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "fusegraph/sim/signals.hpp"
@@ -18,17 +19,17 @@
 namespace fusegraph::sim {
 
 struct WalkingMotionConfig {
-  double duration = 60.0;                    // s
-  double gait_period = 1.2;                  // s, T_c
-  double period_jitter = 0.0;                // relative std of each cycle's period
-  double quasi_static_fraction = 0.4;        // λ_qs ∈ [0, 1]
-  double sway_roll = 4.0 * M_PI / 180;       // rad, amplitude at the gait frequency
-  double sway_pitch = 3.0 * M_PI / 180;      // rad
-  double slow_tilt = 1.5 * M_PI / 180;       // rad, slow roll/pitch components
-  double slow_period = 20.0;                 // s
-  double initial_yaw = 0.0;                  // rad
-  double yaw_amplitude = 30.0 * M_PI / 180;  // rad
-  double yaw_period = 60.0;                  // s
+  double duration = 60.0;                                // s
+  double gait_period = 1.2;                              // s, T_c
+  double period_jitter = 0.0;                            // relative std of each cycle's period
+  double quasi_static_fraction = 0.4;                    // λ_qs ∈ [0, 1]
+  double sway_roll = 4.0 * std::numbers::pi / 180;       // rad, amplitude at the gait frequency
+  double sway_pitch = 3.0 * std::numbers::pi / 180;      // rad
+  double slow_tilt = 1.5 * std::numbers::pi / 180;       // rad, slow roll/pitch components
+  double slow_period = 20.0;                             // s
+  double initial_yaw = 0.0;                              // rad
+  double yaw_amplitude = 30.0 * std::numbers::pi / 180;  // rad
+  double yaw_period = 60.0;                              // s
   double gait_accel = 1.0;         // m/s², harmonic amplitude (vertical, forward, lateral)
   double dynamic_accel_std = 1.5;  // m/s², band-limited noise in dynamic phases
   double dynamic_band_lo = 1.0;    // Hz
