@@ -53,6 +53,12 @@ if(FUSEGRAPH_BUILD_CALIBRATION)
 endif()
 add_subdirectory(plugins)
 
+# `cmake --build build --target app`: what the main job needs (README command 1, scripts/demo):
+# the CLI and every plugin module, without the tests and benchmarks.
+add_custom_target(app)
+get_property(_fusegraph_plugins GLOBAL PROPERTY FUSEGRAPH_PLUGIN_MODULES)
+add_dependencies(app fusegraph ${_fusegraph_plugins})
+
 if(FUSEGRAPH_BUILD_TESTS OR FUSEGRAPH_BUILD_BENCH)
   add_subdirectory(tests/support)  # fusegraph_test_support: scaffolding of tests and bench
 endif()
