@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.20)
 project(fusegraph VERSION 0.1.0 LANGUAGES CXX)
 
 option(FUSEGRAPH_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(FUSEGRAPH_BUILD_INTEGRATION_TESTS "Build tests/integration (CLI, install, simulator, oracle)" ON)
+option(FUSEGRAPH_BUILD_INTEGRATION_TESTS "Build the integration tests (tests/integration: the CLI, the install, the claims); OFF drops only those" ON)
 option(FUSEGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FUSEGRAPH_BUILD_CALIBRATION "Build the Ceres calibration library and subcommand" ON)
 option(FUSEGRAPH_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -18,7 +18,7 @@ endif()
 
 include(GNUInstallDirs)
 # The build tree mirrors the install layout, so the loader's "next to libfusegraph" rule finds
-# the plugins in both (framework/src/plugin_search.cc).
+# the plugins in both (framework/engine/src/plugin_search.cc).
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
 set(FUSEGRAPH_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/fusegraph/plugins)
@@ -47,17 +47,17 @@ endif()
 set(FUSEGRAPH_IN_TREE ON)
 include(cmake/FusegraphPlugin.cmake)
 
-add_subdirectory(framework)
-add_subdirectory(plugins)
-if(FUSEGRAPH_BUILD_CALIBRATION AND EXISTS ${PROJECT_SOURCE_DIR}/calibration/CMakeLists.txt)
-  add_subdirectory(calibration)
+add_subdirectory(framework)  # engine, math, io, simulate, evaluate, cli (framework/README.md)
+if(FUSEGRAPH_BUILD_CALIBRATION)
+  add_subdirectory(calibration)  # a tool like simulate and evaluate, kept at the top level
 endif()
-foreach(_lib simulate evaluate)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/framework/${_lib}/CMakeLists.txt)
-    add_subdirectory(framework/${_lib})
-  endif()
-endforeach()
-add_subdirectory(framework/cli)
+add_subdirectory(plugins)
+
+# `cmake --build build --target app`: what the main job needs (README command 1, scripts/demo):
+# the CLI and every plugin module, without the tests and benchmarks.
+add_custom_target(app)
+get_property(_fusegraph_plugins GLOBAL PROPERTY FUSEGRAPH_PLUGIN_MODULES)
+add_dependencies(app fusegraph ${_fusegraph_plugins})
 
 if(FUSEGRAPH_BUILD_TESTS OR FUSEGRAPH_BUILD_BENCH)
   add_subdirectory(tests/support)  # fusegraph_test_support: scaffolding of tests and bench

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "../plugins/attitude/attitude_filter.hpp"
-#include "../plugins/attitude/attitude_smoother.hpp"
-#include "fusegraph/csv.hpp"
+#include "attitude_filter.hpp"
+#include "attitude_smoother.hpp"
 #include "fusegraph/graph.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph_bench_support.hpp"
 
@@ -139,8 +139,9 @@ class ConsumeNode final : public Node {
 FUSEGRAPH_REGISTER_NODE(ConsumeNode, "bench_attitude_consume", "reads the estimate (bench)");
 
 std::string pipeline(int variant, long samples) {
-  std::string y = "nodes:\n  imu: {type: bench_memory_trial, params: {samples: " +
-                  std::to_string(samples) + "}}\n";
+  std::string y =
+      "nodes:\n  imu: {type: bench_memory_trial, params: {samples: " + std::to_string(samples) +
+      "}}\n";
   if (variant == 0) return y + "connections: []\n";
   y += "  attitude: {type: attitude_filter}\n  sink: {type: bench_attitude_consume}\n";
   if (variant == 2) y += "  monitor: {type: gravity_monitor}\n";
@@ -158,8 +159,12 @@ void BM_OrientationGraph(benchmark::State& state) {
   test_support::run_graph_benchmark(state, pipeline(static_cast<int>(state.range(0)), samples),
                                     samples);
 }
-BENCHMARK(BM_OrientationGraph)->Arg(0)->Arg(1)->Arg(2)->ArgName("variant")->Unit(
-    benchmark::kMillisecond);
+BENCHMARK(BM_OrientationGraph)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("variant")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

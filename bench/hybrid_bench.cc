@@ -5,19 +5,19 @@
 // stamps of the replay) + hybrid), 2 without
 // the window, 3 standard KF (1–3 end in a node reading the quaternion, or the Euler angles when
 // euler:1), 4/5/6 gravity_monitor / adaptive_window / imu_model alone.
-// Data: the synthetic gait of tests/plugins/hybrid_sim.hpp (quasi-static 40 % of each cycle).
+// Data: the synthetic gait of tests/support/hybrid_sim.hpp (quasi-static 40 % of each cycle).
 #include <benchmark/benchmark.h>
 
 #include <string>
 #include <vector>
 
-#include "../plugins/gravity_monitor/gravity_monitor.hpp"
-#include "../plugins/hybrid_filter/hybrid_orientation_estimator.hpp"
-#include "../tests/plugins/hybrid_sim.hpp"
-#include "fusegraph/foaw.hpp"
 #include "fusegraph/graph.hpp"
+#include "fusegraph/math/foaw.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph_bench_support.hpp"
+#include "gravity_monitor.hpp"
+#include "hybrid_orientation_estimator.hpp"
+#include "hybrid_sim.hpp"
 
 namespace {
 

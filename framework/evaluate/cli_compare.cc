@@ -24,12 +24,12 @@
 #include <thread>
 #include <vector>
 
-#include "commands.hpp"
 #include "compare_report.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 #include "fusegraph/config_tree.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/graph.hpp"
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 
 namespace fusegraph::cli {
 namespace {
@@ -195,6 +195,7 @@ int compare(const CompareArgs& a) {
   };
   const int jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(runs.size())));
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<std::size_t>(jobs));
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   const double wall =
@@ -252,5 +253,7 @@ void add_compare_command(CLI::App& app, int& status) {
   cmd->add_flag("--plots", a->plots, "draw figures with scripts/plot_results.py (matplotlib)");
   cmd->callback([a, &status] { status = compare(*a); });
 }
+
+FUSEGRAPH_CLI_SUBCOMMAND("compare", add_compare_command);
 
 }  // namespace fusegraph::cli

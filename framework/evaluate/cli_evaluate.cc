@@ -10,14 +10,15 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
+#include "fusegraph/cli/subcommand.hpp"
 #include "fusegraph/config_tree.hpp"
 #include "fusegraph/eval/trial.hpp"
 #include "fusegraph/graph.hpp"
-#include "fusegraph/imu_calibration.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
 
 namespace fusegraph::cli {
 namespace {
@@ -82,7 +83,7 @@ std::string group_table(const std::vector<std::string>& recs,
     const ConfigPtr trials = load_yaml_file(index.string());  // JSON is YAML
     const ConfigPtr trial = trials->get(results[i].name);
     const ConfigPtr list = trial ? trial->get("groups") : nullptr;
-    const double rmse = results[i].errors.inclination.rms() * 180.0 / M_PI;
+    const double rmse = results[i].errors.inclination.rms() * 180.0 / std::numbers::pi;
     if (!list || !std::isfinite(rmse)) continue;
     for (const ConfigPtr& g : list->items) {
       auto& [sum, n] = groups[g->scalar];
@@ -149,5 +150,7 @@ void add_evaluate_command(CLI::App& app, int& status) {
     status = 0;
   });
 }
+
+FUSEGRAPH_CLI_SUBCOMMAND("evaluate", add_evaluate_command);
 
 }  // namespace fusegraph::cli

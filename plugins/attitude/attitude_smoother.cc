@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "lowpass.hpp"
 
 namespace fusegraph::attitude {

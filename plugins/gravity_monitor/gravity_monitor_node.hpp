@@ -18,9 +18,9 @@
 
 #include <cstdint>
 
+#include "fusegraph/math/rest_statistics.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
-#include "fusegraph/rest_statistics.hpp"
 #include "gravity_monitor.hpp"
 
 namespace fusegraph::hybrid {

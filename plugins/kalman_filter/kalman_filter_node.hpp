@@ -52,7 +52,7 @@
 #include <cstdint>
 
 #include "continuous_discretizer.hpp"
-#include "fusegraph/kalman.hpp"
+#include "fusegraph/math/kalman.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
 

@@ -13,12 +13,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "fusegraph/csv.hpp"
 #include "fusegraph/eval/trial.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -58,7 +59,7 @@ double run_and_score(const std::string& config, const fs::path& log, const TempD
   EXPECT_EQ(data_rows(est), data_rows(log.string())) << log;
   const fusegraph::eval::TrialResult r = fusegraph::eval::evaluate_trial(est, log.string());
   EXPECT_EQ(r.missing_estimate, 0) << log;
-  return r.errors.inclination.rms() * 180.0 / M_PI;
+  return r.errors.inclination.rms() * 180.0 / std::numbers::pi;
 }
 
 double mean_over_trials(const std::string& config, const std::vector<fs::path>& logs) {

@@ -7,13 +7,13 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "../../plugins/extended_kalman_filter/orientation_ekf.hpp"
-#include "../../plugins/extended_kalman_filter/six_state_ekf.hpp"
-#include "../../plugins/kalman_filter/continuous_discretizer.hpp"
-#include "fusegraph/linear_system.hpp"
+#include "continuous_discretizer.hpp"
+#include "filter_test_util.hpp"
+#include "fusegraph/math/linear_system.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/math/sample_clock.hpp"
-#include "fusegraph/rotation.hpp"
-#include "math_test_util.hpp"
+#include "orientation_ekf.hpp"
+#include "six_state_ekf.hpp"
 
 namespace fusegraph::math_test {
 namespace {

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "fusegraph/csv.hpp"
-#include "fusegraph/imu_calibration.hpp"
-#include "fusegraph/rotation.hpp"
+#include "fusegraph/io/csv.hpp"
+#include "fusegraph/io/imu_calibration.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/sim/scenario.hpp"
 
 namespace fusegraph::sim {
