@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <thread>
 
-#include "../tests/calibration/calib_synthetic.hpp"
+#include "calib_synthetic.hpp"
 #include "fusegraph/calibration/job.hpp"
-#include "fusegraph/csv.hpp"
+#include "fusegraph/io/csv.hpp"
 
 namespace {
 

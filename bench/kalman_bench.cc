@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "fusegraph/graph.hpp"
-#include "fusegraph/kalman.hpp"
+#include "fusegraph/math/kalman.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph/registry.hpp"
-#include "fusegraph/rotation.hpp"
 #include "fusegraph_bench_support.hpp"
 #include "orientation_ekf.hpp"
 #include "six_state_ekf.hpp"
@@ -121,7 +121,7 @@ void BM_OrientationEkf(benchmark::State& state) {
   size_t k = 0;
   for (auto _ : state) {
     const auto& x = d[k++ % d.size()];
-    f.step(x.gyro, x.accel, true);
+    f.step(x.gyro, x.accel, true, 0.005, 0.005);
     benchmark::DoNotOptimize(f.filter().state().data());
   }
   state.SetItemsProcessed(state.iterations());
@@ -135,7 +135,8 @@ void BM_SixStateEkf(benchmark::State& state) {
   size_t k = 0;
   for (auto _ : state) {
     const auto& x = d[k++ % d.size()];
-    f.step(x.gyro, x.accel, true, Eigen::Vector2d::Zero(), true, true, state.range(0) != 0);
+    f.step(x.gyro, x.accel, true, Eigen::Vector2d::Zero(), true, true, state.range(0) != 0, 0.005,
+           0.005);
     benchmark::DoNotOptimize(f.filter().state().data());
   }
   state.SetItemsProcessed(state.iterations());

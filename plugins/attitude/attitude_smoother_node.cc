@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "attitude_params.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/plugin.hpp"
-#include "fusegraph/rotation.hpp"
 
 namespace fusegraph::attitude {
 
