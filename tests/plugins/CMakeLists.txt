@@ -5,6 +5,7 @@ add_subdirectory(csv_nodes)
 add_subdirectory(hybrid_filter)
 add_subdirectory(kalman_filter)
 add_subdirectory(extended_kalman_filter)
+add_subdirectory(attitude)
 
 # Time from the stamps in extended_kalman_filter and kalman_filter's continuous form (issue 10):
 # both filter plugins together, so it lives beside their folders.

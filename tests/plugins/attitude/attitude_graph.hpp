@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "attitude_sim.hpp"
-#include "fusegraph/csv.hpp"
 #include "fusegraph/graph.hpp"
+#include "fusegraph/io/csv.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fusegraph::attitude_test {

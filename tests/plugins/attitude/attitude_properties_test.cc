@@ -14,9 +14,9 @@
 #include <random>
 #include <vector>
 
-#include "../../plugins/attitude/attitude_filter.hpp"
-#include "../../plugins/attitude/attitude_smoother.hpp"
+#include "attitude_filter.hpp"
 #include "attitude_sim.hpp"
+#include "attitude_smoother.hpp"
 
 namespace fusegraph::attitude_test {
 namespace {
@@ -57,8 +57,8 @@ RotationRun rotate(const Eigen::Vector3d& axis, double delay, const AttitudeFilt
       // the estimate is Rz(ψ) ⊗ q(0), a pure rotation about the world vertical.
       heading = d.filter.orientation() * q.conjugate();
       r.tilt0 = rotation_vector(heading).head<2>().norm();
-      heading = Eigen::Quaterniond(Eigen::AngleAxisd(rotation_vector(heading).z(),
-                                                     Eigen::Vector3d::UnitZ()));
+      heading = Eigen::Quaterniond(
+          Eigen::AngleAxisd(rotation_vector(heading).z(), Eigen::Vector3d::UnitZ()));
     }
     const double e = angle_between(heading.conjugate() * d.filter.orientation(), q);
     r.worst = std::max(r.worst, e);

@@ -16,7 +16,7 @@
 #include <limits>
 #include <vector>
 
-#include "../../plugins/attitude/attitude_filter.hpp"
+#include "attitude_filter.hpp"
 #include "attitude_graph.hpp"
 #include "attitude_sim.hpp"
 #include "fusegraph/plugin.hpp"

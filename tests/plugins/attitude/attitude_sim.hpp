@@ -20,7 +20,7 @@
 #include <random>
 #include <vector>
 
-#include "../../plugins/attitude/attitude_filter.hpp"
+#include "attitude_filter.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/sim/walking.hpp"
 

@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "../../plugins/attitude/attitude_filter.hpp"
-#include "../../plugins/attitude/attitude_params.hpp"
-#include "../../plugins/attitude/attitude_smoother.hpp"
+#include "attitude_filter.hpp"
 #include "attitude_graph.hpp"
+#include "attitude_params.hpp"
 #include "attitude_sim.hpp"
+#include "attitude_smoother.hpp"
+#include "fusegraph/math/rotation.hpp"
 #include "fusegraph/registry.hpp"
-#include "fusegraph/rotation.hpp"
 
 namespace fusegraph::attitude_test {
 namespace {
@@ -181,11 +181,12 @@ TEST_P(AttitudeNodeErrors, BadValuesAreConfigErrorsNamingTheKey) {
   expect_error("max_gap_s: 0", "max_gap_s");
   // A good value next to them is accepted.
   EXPECT_NO_THROW(test_support::build_graph(
-      replace_all(
-          replace_all(pipeline_yaml(csv_source_yaml(), GetParam(),
-                                    "tau_acc_s: 2.0, accel_delay_s: -0.003, correction_interval_s: 0", {"quaternion"}),
-                      "LOG", log),
-          "OUT", tmp_.path("o.csv")),
+      replace_all(replace_all(pipeline_yaml(
+                                  csv_source_yaml(), GetParam(),
+                                  "tau_acc_s: 2.0, accel_delay_s: -0.003, correction_interval_s: 0",
+                                  {"quaternion"}),
+                              "LOG", log),
+                  "OUT", tmp_.path("o.csv")),
       tmp_.root().string()));
 }
 
@@ -273,9 +274,10 @@ TEST_F(AttitudeNodes, FilterNodeInnovationIsValidExactlyAtTheCorrections) {
       nis_sum += d.filter.nis();
     }
   }
-  std::printf("innovation rows valid %d, corrections with an accelerometer sample %d of %zu "
-              "rows, mismatched %d; mean NIS %.3f\n",
-              valid, corrections, data.size(), mismatched, nis_sum / std::max(1, corrections));
+  std::printf(
+      "innovation rows valid %d, corrections with an accelerometer sample %d of %zu "
+      "rows, mismatched %d; mean NIS %.3f\n",
+      valid, corrections, data.size(), mismatched, nis_sum / std::max(1, corrections));
   EXPECT_EQ(mismatched, 0);
   EXPECT_GT(corrections, static_cast<int>(data.size()) / 3);  // every 2nd-3rd row, after 1.5 s
   EXPECT_LT(corrections, static_cast<int>(data.size()) / 2 + 1);

@@ -26,10 +26,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
-#include "../../plugins/attitude/attitude_filter.hpp"
-#include "../../plugins/attitude/rest_detector.hpp"
+#include "attitude_filter.hpp"
+#include "rest_detector.hpp"
 
 namespace fusegraph::attitude_test {
 
@@ -50,8 +51,9 @@ inline Eigen::Quaterniond rotation_onto_up(const Eigen::Vector3d& from_any) {
   const Eigen::Vector3d axis = from.cross(z);
   const double s = axis.norm(), c = from.dot(z);
   if (s == 0.0) {
-    return c > 0.0 ? Eigen::Quaterniond::Identity()
-                   : Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+    return c > 0.0
+               ? Eigen::Quaterniond::Identity()
+               : Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()));
   }
   return Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(s, c), axis / s));
 }
@@ -105,8 +107,8 @@ inline Eigen::Matrix4d steady_state_covariance(double gravity, double q, double 
   const double step = 0.01 / std::pow(gravity * gravity * q / r_c, 0.25);
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
   for (int i = 0; i < 20000; ++i) {
-    const Eigen::Matrix4d k1 = rhs(p), k2 = rhs(p + 0.5 * step * k1),
-                          k3 = rhs(p + 0.5 * step * k2), k4 = rhs(p + step * k3);
+    const Eigen::Matrix4d k1 = rhs(p), k2 = rhs(p + 0.5 * step * k1), k3 = rhs(p + 0.5 * step * k2),
+                          k4 = rhs(p + step * k3);
     const Eigen::Matrix4d next = p + step / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     p = 0.5 * (next + next.transpose());
   }

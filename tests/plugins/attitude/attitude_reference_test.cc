@@ -23,9 +23,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "../../plugins/attitude/attitude_filter.hpp"
-#include "../../plugins/attitude/attitude_smoother.hpp"
+#include "attitude_filter.hpp"
 #include "attitude_sim.hpp"
+#include "attitude_smoother.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 
 namespace fusegraph::attitude_test {
@@ -154,11 +154,11 @@ TEST_P(AttitudeFilterReference, AgreesWithTheLongWayToRounding) {
     const double sv = std::sqrt(reference.innovation_covariance().trace());
     if (sv > 0.0) {
       worst_v = std::max(worst_v, (filter.innovation() - reference.innovation()).norm() / sv);
-      worst_v = std::max(worst_v, (filter.innovation_covariance() -
-                                   reference.innovation_covariance())
-                                          .cwiseAbs()
-                                          .maxCoeff() /
-                                      (sv * sv));
+      worst_v =
+          std::max(worst_v, (filter.innovation_covariance() - reference.innovation_covariance())
+                                    .cwiseAbs()
+                                    .maxCoeff() /
+                                (sv * sv));
     }
     worst_nis = std::max(worst_nis,
                          std::abs(filter.nis() - reference.nis()) / std::max(1.0, reference.nis()));
