@@ -5,7 +5,8 @@ fusegraph_add_test(attitude_components_test
   SOURCES attitude_error_covariance_test.cc attitude_lowpass_test.cc
     attitude_rest_detector_test.cc attitude_acquisition_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
-fusegraph_add_test(attitude_reference_test SOURCES attitude_reference_test.cc
+fusegraph_add_test(attitude_reference_test
+  SOURCES attitude_filter_reference_test.cc attitude_smoother_reference_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
 fusegraph_add_test(attitude_properties_test SOURCES attitude_properties_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)

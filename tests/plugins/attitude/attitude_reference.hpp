@@ -129,6 +129,7 @@ class ReferenceFilter {
                              double dt, bool evidence, double nominal_dt) {
     using attitude::SampleUse;
     corrected_ = false;  // "whether the last update() ended a correction interval"
+    loop_ran_ = false;
     if (!in_range(gyro, p_.gyro_max)) return SampleUse::kRejected;
     if (initialized_ && !(dt > 0.0 && std::isfinite(dt))) return SampleUse::kRejected;
     const Eigen::Vector3d* accel =
@@ -172,6 +173,7 @@ class ReferenceFilter {
     }
 
     // (1) attitude: one exponential per nominal period, the rate interpolated over drop-outs.
+    loop_ran_ = true;
     q_ = integrated(q_, gyro, dt, steps);
     last_gyro_ = gyro;
     const Eigen::Matrix3d r = q_.toRotationMatrix();
@@ -210,6 +212,8 @@ class ReferenceFilter {
 
   bool initialized() const { return initialized_; }
   bool corrected() const { return corrected_; }
+  /// Whether the last update() ran eqs. (1)-(4) (not rejected, not a step of an acquisition).
+  bool loop_ran() const { return loop_ran_; }
   const Eigen::Quaterniond& orientation() const { return q_; }
   const Eigen::Vector3d& gyro_bias() const { return bias_; }
   const Mat7& covariance() const { return P_; }
@@ -395,7 +399,7 @@ class ReferenceFilter {
   Mat7 P_ = Mat7::Zero();
   std::vector<Mat7> interval_a_;
   std::vector<double> interval_dt_;
-  bool interval_has_accel_ = false, corrected_ = false;
+  bool interval_has_accel_ = false, corrected_ = false, loop_ran_ = false;
   Eigen::Vector2d innovation_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d s_ = Eigen::Matrix2d::Zero();
   double nis_ = 0.0;
