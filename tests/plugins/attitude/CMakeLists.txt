@@ -8,7 +8,8 @@ fusegraph_add_test(attitude_components_test
 fusegraph_add_test(attitude_reference_test
   SOURCES attitude_filter_reference_test.cc attitude_smoother_reference_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
-fusegraph_add_test(attitude_properties_test SOURCES attitude_properties_test.cc
+fusegraph_add_test(attitude_properties_test
+  SOURCES attitude_rotation_bias_test.cc attitude_walk_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
 fusegraph_add_test(attitude_robustness_test SOURCES attitude_robustness_test.cc
   LIBRARIES attitude_objects csv_source_objects csv_sink_objects plugin_entry
