@@ -11,7 +11,8 @@ fusegraph_add_test(attitude_reference_test
 fusegraph_add_test(attitude_properties_test
   SOURCES attitude_rotation_bias_test.cc attitude_walk_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
-fusegraph_add_test(attitude_robustness_test SOURCES attitude_robustness_test.cc
+fusegraph_add_test(attitude_robustness_test
+  SOURCES attitude_bad_samples_test.cc attitude_bad_stamps_test.cc
   LIBRARIES attitude_objects csv_source_objects csv_sink_objects plugin_entry
     fusegraph_test_support simulate)
 fusegraph_add_test(attitude_nodes_test SOURCES attitude_nodes_test.cc
