@@ -15,6 +15,7 @@ fusegraph_add_test(attitude_robustness_test
   SOURCES attitude_bad_samples_test.cc attitude_bad_stamps_test.cc
   LIBRARIES attitude_objects csv_source_objects csv_sink_objects plugin_entry
     fusegraph_test_support simulate)
-fusegraph_add_test(attitude_nodes_test SOURCES attitude_nodes_test.cc
+fusegraph_add_test(attitude_nodes_test
+  SOURCES attitude_node_params_test.cc attitude_nodes_graph_test.cc
   LIBRARIES attitude_objects csv_source_objects csv_sink_objects plugin_entry
     fusegraph_test_support simulate)
