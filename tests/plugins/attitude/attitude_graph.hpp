@@ -1,6 +1,6 @@
 // The attitude nodes through a Graph built from YAML (plugins linked statically): a CSV log
 // written to a temporary folder, read by csv_source, the node, and a csv_sink whose file is read
-// back (as tests/plugins/hybrid_plugins_test.cc does).
+// back (as tests/plugins/hybrid_filter/hybrid_plugins_test.cc does).
 #pragma once
 
 #include <cmath>
@@ -20,7 +20,7 @@ namespace fusegraph::attitude_test {
 /// without accelerometer writes empty accel cells, a NaN writes "NaN".
 inline std::string write_log(const test_support::TempDir& dir, const std::vector<ImuSample>& data,
                              const std::vector<double>& stamps = {}) {
-  const std::string path = dir.path("log.csv");
+  std::string path = dir.path("log.csv");
   std::ofstream f(path);
   f.precision(17);
   f << "t,gx,gy,gz,ax,ay,az\n";

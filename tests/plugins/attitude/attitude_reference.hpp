@@ -1,5 +1,5 @@
 // A second implementation of AttitudeFilter (plugins/attitude/attitude_filter.hpp, equations
-// (1)-(4), README "Equations") written the long way, for attitude_reference_test.cc:
+// (1)-(4), README "Equations") written the long way, for attitude_filter_reference_test.cc:
 //   - the error dynamics as a dense 7×7 A per sample, F_k = I + A_k·dt + A_k²·dt²/2 (A³ = 0), and
 //     the transition of a correction interval as the dense product F = F_N ⋯ F_1 of its samples;
 //   - the tilt process noise of the interval as the integral Q = ∫ Φ(T, s) Q_c Φ(T, s)ᵀ ds over
@@ -7,7 +7,7 @@
 //     (the integrand is quadratic in s: the ε columns of F_j(h) are linear in h, so the rule is
 //     exact), instead of ErrorCovariance's closed form; the bias random walk as the plugin models
 //     it, one step of variance q_b·T per interval (the O(q_b T²) coupling into ε and δv it leaves
-//     out is bounded in attitude_components_test.cc);
+//     out is bounded in attitude_error_covariance_test.cc);
 //   - every measurement as a generic (H, R, y) and the Joseph-form update
 //     P = (I − KH) P (I − KH)ᵀ + K R Kᵀ, K = P Hᵀ S⁻¹ (S by LDLT), R = r/T for the interval T;
 //   - the start of the Kalman filter at the loop's steady state as the fixed point of the
@@ -20,7 +20,7 @@
 //     rotation of the README's eq. (1));
 //   - every quaternion exponential through Eigen::AngleAxisd;
 //   - the same caps, clips, gates and reset rules as documented in the header.
-// It reuses RestDetector, which attitude_components_test.cc checks on its own.
+// It reuses RestDetector, which attitude_rest_detector_test.cc checks on its own.
 #pragma once
 
 #include <Eigen/Dense>

@@ -48,11 +48,12 @@ void butterworth_rk4(double omega, const Eigen::Vector3d& u, double dt, Eigen::V
   };
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p0 = *x, v0 = *xd;
-    const Eigen::Vector3d k1p = v0, k1v = acc(p0, v0);
-    const Eigen::Vector3d k2p = v0 + 0.5 * h * k1v, k2v = acc(p0 + 0.5 * h * k1p, k2p);
+    // k1 of the position is the velocity v0 itself.
+    const Eigen::Vector3d k1v = acc(p0, v0);
+    const Eigen::Vector3d k2p = v0 + 0.5 * h * k1v, k2v = acc(p0 + 0.5 * h * v0, k2p);
     const Eigen::Vector3d k3p = v0 + 0.5 * h * k2v, k3v = acc(p0 + 0.5 * h * k2p, k3p);
     const Eigen::Vector3d k4p = v0 + h * k3v, k4v = acc(p0 + h * k3p, k4p);
-    *x = p0 + h / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p);
+    *x = p0 + h / 6.0 * (v0 + 2.0 * k2p + 2.0 * k3p + k4p);
     *xd = v0 + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
   }
 }
