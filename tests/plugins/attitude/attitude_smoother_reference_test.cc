@@ -108,7 +108,9 @@ std::vector<ReferenceEstimate> reference_smooth(const std::vector<AttitudeSmooth
     }
     // The covariance-weighted mean P_b S⁻¹ b_f + P_f S⁻¹ b_b, S = P_f + P_b (the README's gain
     // form rearranged). A pass still in its first acquisition has P = 0 and keeps its initial
-    // bias; this reads it, as the plugin does, as certainty (see SmoothedBiasIsNearTheTruth...).
+    // bias; this reads it, as the plugin does today, as certainty. That is the plugin's bug of
+    // DISABLED_IsNearTheTruthWhileAPassIsInItsFirstAcquisition below: when it is fixed, such a
+    // pass must be skipped here too (as one that has not started).
     const Eigen::Matrix3d pb = backward.bias_covariance();
     const Eigen::Matrix3d sum = pf[k] + pb;
     if (sum.diagonal().minCoeff() > 0.0) {
