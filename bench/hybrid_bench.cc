@@ -64,7 +64,7 @@ class MemoryImuSource final : public Source {
 FUSEGRAPH_REGISTER_NODE(MemoryImuSource, "bench_memory_imu", "in-memory gait replay (bench)");
 
 void BM_GravityMonitor(benchmark::State& state) {
-  hybrid::GravityMonitorConfig c;
+  hybrid::GravityMonitorConfig c = hybrid::GravityMonitorConfig::seed();
   c.gyro_gate = 1.5;
   c.vector_test = state.range(0) != 0;
   hybrid::GravityMonitor f1(c);
@@ -112,7 +112,7 @@ void BM_HybridEstimator(benchmark::State& state) {
   c.internal_window = state.range(0) == 2;
   c.angle.propagation = state.range(1) ? hybrid::Propagation::kEuler : hybrid::Propagation::kExact;
   hybrid::HybridOrientationEstimator est(c);
-  hybrid::GravityMonitorConfig mc;
+  hybrid::GravityMonitorConfig mc = hybrid::GravityMonitorConfig::seed();
   mc.gyro_gate = 1.5;
   hybrid::GravityMonitor f1(mc);
   // Precompute the QRI so that only the estimator is timed.

@@ -14,7 +14,7 @@ nodes:
   monitor:
     type: gravity_monitor
     params: {sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
-             gyro_gate: 1.5}
+             gyro_gate: 1.5, vector_test: false, rest_s: 0}
   window:
     type: adaptive_window
     params: {fit: best, d: 0.0075, window_s: 0.35, min_window_s: 0.0875, omega_max: 1.0}

@@ -12,7 +12,7 @@ nodes:
   monitor:
     type: gravity_monitor
     params: {sigma_accel: 0.0147, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
-             gyro_gate: 1.5}
+             gyro_gate: 1.5, vector_test: false, rest_s: 0}
   hybrid:
     type: hybrid_filter
     params: {sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-8,

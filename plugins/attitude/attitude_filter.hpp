@@ -50,7 +50,7 @@
 #include <cstdint>
 
 #include "error_covariance.hpp"
-#include "rest_detector.hpp"
+#include "fusegraph/math/rest_detector.hpp"
 
 namespace fusegraph::attitude {
 

@@ -24,6 +24,8 @@ void GravityMonitor::reset() {
   missing_ = 0;
   reacquisitions_ = 0;
   lockouts_ = 0;
+  rest_ = RestDetector(config_.rest);
+  rest_reseeds_ = 0;
 }
 
 void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm, double sigma_gyro) {
@@ -92,6 +94,7 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
   if (long_gap) {  // re-acquisition: QRI must be earned again, û re-seeded by the next accept
     run_ = 0.0;
     u_seeded_ = false;
+    rest_.reset();  // the gap is no evidence of stillness
   }
   const double p_pred = p_g_ + config_.q_g * dt;  // ALGORITHM §5.3 predict
   const double r_g = config_.sigma_norm * config_.sigma_norm + config_.sigma_qs * config_.sigma_qs;
@@ -112,7 +115,22 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
       const bool vector_ok = vector_test(accel, *gyro, g_hat_, long_gap ? 0.0 : dt, median_dt);
       raw = raw && vector_ok;
     }
-    if (raw) {
+    // Rest (§13.6): quasi-static whatever the tests said; a rejecting norm test means ĝ is
+    // stale, so re-seed it (and û) from the low-passed accelerometer.
+    out_.rest = config_.rest_reseed && gyro_ok && rest_.update(*gyro, &accel, dt);
+    if (out_.rest && !raw) {
+      const double e_rest = rest_.accel_lowpass().norm() - g_hat_;
+      if (e_rest * e_rest > config_.kappa * config_.kappa * s) {
+        g_hat_ = rest_.accel_lowpass().norm();
+        p_g_ = r_g;
+        ++rest_reseeds_;
+      } else {
+        p_g_ = p_pred;
+      }
+      u_seeded_ = false;
+      if (config_.vector_test) track_direction(rest_.accel_lowpass());
+      raw = true;
+    } else if (raw) {
       const double gain = p_pred / s;
       g_hat_ += gain * e;
       p_g_ = (1.0 - gain) * p_pred;

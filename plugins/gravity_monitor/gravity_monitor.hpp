@@ -27,6 +27,13 @@
 //    Lock-out guard: after `lockout_s` without an accept while ‖ω‖ < ω_qs, the norm test
 //    alone decides (and the next accept re-seeds û). Needs the gyro.
 //  - re-acquisition (§5.3): after `reacquire_s` without an accept, P_g += σ_re² once.
+//  - rest (ALGORITHM §13.6, VQF's rest detector, fusegraph/math/rest_detector.hpp): while the
+//    gyro and the accelerometer have stayed within their thresholds of their low-passed values
+//    for `rest.min_duration`, the sample is quasi-static whatever the other tests say; when the
+//    norm test rejected it, ĝ is re-seeded from the low-passed ‖a‖ (P_g = R_g) and û from a.
+//    Why: false accepts in long motion can walk ĝ off by a metre per second squared (BROAD
+//    trial 25: ĝ 9.85 → 8.44 m/s² in 100 s of hand-held tapping), after which the norm test
+//    rejects even true rest forever. The gyro at rest is the evidence that needs no ĝ.
 // Missing input (non-finite accel): counted, F1 predicts only, raw = 0 (QRI drops).
 //
 // Invariants: P_g > 0 and finite; û unit; outputs always finite. No allocation in step().
@@ -35,8 +42,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "fusegraph/math/rest_detector.hpp"
+
 namespace fusegraph::hybrid {
 
+// The defaults are the parameter set for real recordings (issue 10: gyro gate, vector test and
+// rest re-seeding on); seed() is §5.3 as the seed specified it (norm test and debounce only).
 struct GravityMonitorConfig {
   double gravity = 9.80665;    // initial ĝ, m/s²
   double p0 = 0.1 * 0.1;       // P_g,0, (m/s²)²
@@ -46,18 +57,30 @@ struct GravityMonitorConfig {
   double kappa = 3.0;          // gate, standard deviations
   double debounce_s = 0.05;    // N_on as a duration, s (§5.3: 50 ms)
   double forget_min_off_s = 0.0;  // QRI = 0 run needed before γ_f fires, s; 0 = seed
-  double gyro_gate = 0.0;         // ω_qs, rad/s; 0 = off
-  bool vector_test = false;
+  double gyro_gate = 1.5;         // ω_qs, rad/s; 0 = off (ALGORITHM §13.3)
+  bool vector_test = true;
   double vector_threshold = 11.34;  // χ²₃(0.99)
   double sigma_gyro = 1.75e-3;      // σ_ω per sample, rad/s (vector test's p_u growth)
   double lockout_omega = 1.5;       // ‖ω‖ below which the lock-out guard counts, rad/s
   double lockout_s = 10.0;          // s
   double reacquire_s = 10.0;        // s; 0 = off
   double sigma_reacquire = 0.2;     // m/s²
+  bool rest_reseed = true;          // rest overrides the tests and re-seeds ĝ, û
+  RestDetectorParams rest;          // VQF's thresholds: 2 °/s, 0.5 m/s², 1.5 s
+
+  /// §5.3 as the seed has it: the norm test and the debounce, no gyro gate, vector test or rest.
+  static GravityMonitorConfig seed() {
+    GravityMonitorConfig c;
+    c.gyro_gate = 0.0;
+    c.vector_test = false;
+    c.rest_reseed = false;
+    return c;
+  }
 };
 
 struct GravityMonitorOutput {
-  bool raw = false;          // this sample passed every test
+  bool raw = false;          // this sample passed every test (or the sensor is at rest)
+  bool rest = false;         // the rest detector holds
   bool qri = false;          // debounced quasi-static regime indicator γ_g
   bool gamma_f = true;       // 0 on the QRI 0→1 step (forgetting trigger)
   double g_hat = 0.0;        // ĝ after this step, m/s²
@@ -91,6 +114,7 @@ class GravityMonitor {
   std::int64_t missing() const { return missing_; }
   std::int64_t reacquisitions() const { return reacquisitions_; }
   std::int64_t lockouts() const { return lockouts_; }
+  std::int64_t rest_reseeds() const { return rest_reseeds_; }
 
  private:
   bool vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro, double g_pred, double dt,
@@ -113,6 +137,8 @@ class GravityMonitor {
   std::int64_t missing_ = 0;
   std::int64_t reacquisitions_ = 0;
   std::int64_t lockouts_ = 0;
+  RestDetector rest_;
+  std::int64_t rest_reseeds_ = 0;
 };
 
 }  // namespace fusegraph::hybrid

@@ -27,14 +27,14 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
       p.number("debounce_s", c.debounce_s, "N_on: raw accepts must cover this long before QRI = 1",
                Check::nonnegative(), "s");
   c.forget_min_off_s =
-      p.number("forget_min_off_s", 0.0,
+      p.number("forget_min_off_s", c.forget_min_off_s,
                "γ_f fires only after a QRI = 0 run at least this long (0 = seed, ALGORITHM §13.5)",
                Check::nonnegative(), "s");
-  c.gyro_gate = p.number("gyro_gate", 1.5,
+  c.gyro_gate = p.number("gyro_gate", c.gyro_gate,
                          "QRI needs ‖ω‖ below this when the gyro is connected (0 = off; ALGORITHM "
                          "§5.3, §13.3)",
                          Check::nonnegative(), "rad/s");
-  c.vector_test = p.boolean("vector_test", false,
+  c.vector_test = p.boolean("vector_test", c.vector_test,
                             "also require the vector Mahalanobis test (needs the gyro, §5.3)");
   c.vector_threshold = p.number("vector_threshold", c.vector_threshold,
                                 "χ²₃ gate of the vector test", Check::positive());
@@ -51,6 +51,21 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
                            Check::nonnegative(), "s");
   c.sigma_reacquire = p.number("sigma_reacquire", c.sigma_reacquire, "re-acquisition σ_re",
                                Check::nonnegative(), "m/s²");
+  // Rest (ALGORITHM §13.6): needs the gyro; rest_s = 0 turns it off (the seed's §5.3).
+  c.rest.min_duration =
+      p.number("rest_s", c.rest.min_duration,
+               "stillness this long (gyro and accelerometer within rest_gyro, rest_accel of their "
+               "low-passed values) is quasi-static whatever the tests say, and re-seeds ĝ when "
+               "the norm test disagrees (0 = off)",
+               Check::nonnegative(), "s");
+  c.rest_reseed = c.rest.min_duration > 0.0;
+  c.rest.gyro_threshold = p.number("rest_gyro", c.rest.gyro_threshold,
+                                   "rest: gyro deviation bound (and bound of the low-passed gyro)",
+                                   Check::positive(), "rad/s");
+  c.rest.gyro_max = c.rest.gyro_threshold;
+  c.rest.accel_threshold =
+      p.number("rest_accel", c.rest.accel_threshold, "rest: accelerometer deviation bound",
+               Check::positive(), "m/s²");
   const std::string noise = p.optional_path(
       "noise", "fusegraph-imu-noise file: sets sigma_accel and sigma_gyro (sigma_per_sample)");
   if (!noise.empty() && !p.describing()) {
@@ -151,6 +166,9 @@ void GravityMonitorNode::report(Report& r) const {
   if (missing_ > 0) r.count("accel missing or non-finite", missing_, "treated as not quasi-static");
   if (monitor_.reacquisitions() > 0) r.count("re-acquisitions", monitor_.reacquisitions());
   if (monitor_.lockouts() > 0) r.count("vector-test lock-outs", monitor_.lockouts());
+  if (monitor_.rest_reseeds() > 0) {
+    r.count("rest re-seeds of ĝ", monitor_.rest_reseeds(), "the norm test rejected a rest");
+  }
 }
 
 }  // namespace fusegraph::hybrid

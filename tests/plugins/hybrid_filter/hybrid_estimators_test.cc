@@ -20,7 +20,7 @@ constexpr double kT = 1.0 / 200.0;
 
 // Debounce of `debounce` samples of kT (the monitor counts durations in seconds).
 GravityMonitorConfig monitor_config(int debounce) {
-  GravityMonitorConfig c;
+  GravityMonitorConfig c = GravityMonitorConfig::seed();
   c.debounce_s = debounce * kT;
   return c;
 }
@@ -48,6 +48,34 @@ TEST(GravityMonitor, GateAcceptsGHatAndRejectsTenSigma) {
   const double g2 = f1.output().g_hat;
   const double s3 = f1.p_g() + c.q_g * kT + c.sigma_norm * c.sigma_norm + c.sigma_qs * c.sigma_qs;
   EXPECT_FALSE(f1.step((g2 - 1.01 * c.kappa * std::sqrt(s3)) * dir, nullptr, kT, kT).raw);
+}
+
+// Rest re-seeding (ALGORITHM §13.6, issue 10 item 4): a ĝ walked off to 8.44 m/s² (BROAD trial 25)
+// rejects a true rest at ‖a‖ = 9.85 forever under the seed's tests (e = 1.41 m/s² against a gate
+// of κ√S ≈ 0.43 m/s²). With the defaults the rest detector holds after rest.min_duration of
+// stillness; the sample is then quasi-static, ĝ becomes the low-passed ‖a‖ (exactly 9.85 for a
+// constant input) and QRI follows after the debounce.
+TEST(GravityMonitor, RestReseedsAStaleGravityEstimate) {
+  const Eigen::Vector3d a = 9.85 * Eigen::Vector3d(0.1, -0.2, 0.97).normalized();
+  const Eigen::Vector3d w(0.004, -0.003, 0.002);  // a gyro bias, well under 2 °/s
+  GravityMonitorConfig robust;
+  robust.gravity = 8.44;
+  GravityMonitorConfig seed = GravityMonitorConfig::seed();
+  seed.gravity = 8.44;
+  GravityMonitor f_robust(robust), f_seed(seed);
+  double first_qri = -1.0;
+  for (int k = 0; k <= 1000; ++k) {  // 5 s
+    const double dt = k == 0 ? 0.0 : kT;
+    EXPECT_FALSE(f_seed.step(a, &w, dt, kT).qri) << "the seed's tests reject the rest, k = " << k;
+    if (f_robust.step(a, &w, dt, kT).qri && first_qri < 0.0) first_qri = k * kT;
+  }
+  // Stillness counts from the second sample (the first starts the low-pass); the rest holds once
+  // it covers min_duration, QRI once the forced accepts cover the debounce (to half a sample).
+  const double expected = robust.rest.min_duration + kT + robust.debounce_s - 0.5 * kT;
+  EXPECT_NEAR(first_qri, expected, 1.5 * kT);
+  EXPECT_NEAR(f_robust.output().g_hat, 9.85, 1e-9);
+  EXPECT_EQ(f_robust.rest_reseeds(), 1);
+  EXPECT_TRUE(f_robust.output().rest);
 }
 
 TEST(GravityMonitor, ScalarKalmanUpdateMatchesClosedForm) {

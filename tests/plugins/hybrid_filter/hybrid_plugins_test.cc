@@ -84,7 +84,7 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
   const auto data = test::generate_gait(s);
   const std::string log = write_log(data), out = path("out.csv");
   test_support::HybridPipelineYaml pipeline;
-  pipeline.monitor_params = "sigma_accel: 0.0147";
+  pipeline.monitor_params = "sigma_accel: 0.0147, vector_test: false, rest_s: 0";
   pipeline.window_params = "d: 0.0075, window_s: 0.5";
   pipeline.hybrid_params = "sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-6";
   const char* out_node =
@@ -112,7 +112,7 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
 
   // The same composition by hand: F1 → FOAW on the tilt → estimator with the window given, the
   // time of all three from the stamps (one clock: every node sees the same stamps here).
-  hybrid::GravityMonitorConfig mc;
+  hybrid::GravityMonitorConfig mc = hybrid::GravityMonitorConfig::seed();
   mc.debounce_s = 0.05;
   mc.gyro_gate = 1.5;
   hybrid::GravityMonitor f1(mc);

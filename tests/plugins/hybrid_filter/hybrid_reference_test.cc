@@ -316,7 +316,7 @@ TEST_P(HybridReference, EstimatorAgreesWithThePlainImplementation) {
   est.initialize(euler0, k.mode == HybridMode::kStandard ? Eigen::Vector3d::Zero() : bias0);
   ReferenceHybrid ref(c, euler0, k.mode == HybridMode::kStandard ? Eigen::Vector3d::Zero() : bias0);
 
-  GravityMonitorConfig mc;
+  GravityMonitorConfig mc = GravityMonitorConfig::seed();
   mc.gyro_gate = 4.0;  // the sway peaks at ~1.8 rad/s
   GravityMonitor f1(mc);
   PlainClock clock;

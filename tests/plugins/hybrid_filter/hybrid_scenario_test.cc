@@ -26,7 +26,7 @@ struct RunResult {
 };
 
 GravityMonitorConfig monitor_for(const GaitScenario& s) {
-  GravityMonitorConfig c;
+  GravityMonitorConfig c = GravityMonitorConfig::seed();
   c.gravity = s.gravity;
   c.sigma_norm = s.sigma_accel;
   c.debounce_s = 0.05;

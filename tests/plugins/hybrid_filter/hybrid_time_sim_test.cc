@@ -220,9 +220,10 @@ TEST_F(HybridTimeSim, LongGapIsBridgedAndTheErrorRecovers) {
 // BROAD (../shared/data/broad): configs/broad/hybrid_robust.yaml on every dev trial, whole and with
 // 30 % of its rows dropped at random (fixed seed); the BROAD metric (inclination RMSE over the
 // rows with movement = 1 and truth present, ../shared/data/README.md) of each, the mean over the
-// trials. Before the stamps were used the dropped figure was 57.8° (2.72° whole). Measured: whole
-// 2.721°, dropped 3.025° with this drop pattern (2.59° and 3.28° with two others: the gravity
-// monitor's decisions on BROAD move with which rows are missing); asserted: within 25 %.
+// trials. Before the stamps were used the dropped figure was 57.8° (2.72° whole); with time from
+// the stamps 2.721° whole, 3.025° dropped. With the gravity monitor's rest re-seeding (issue 10
+// item 4) measured: whole 2.058°, dropped 2.054° with this drop pattern; asserted: whole within
+// 0.1° of that, dropped within 25 % of whole.
 class BroadDropped : public ::testing::Test {
  protected:
   struct Trial {
@@ -309,7 +310,7 @@ TEST_F(BroadDropped, ThirtyPercentDroppedRowsStayNearTheWholeTrialFigure) {
     dropped += d / trials.size();
   }
   std::printf("mean inclination RMSE: whole %.3f°, 30 %% dropped %.3f°\n", whole, dropped);
-  EXPECT_NEAR(whole, 2.72, 0.05) << "the whole-trial figure is unchanged by the time handling";
+  EXPECT_NEAR(whole, 2.058, 0.1) << "configs/broad/hybrid_robust.yaml's measured figure";
   EXPECT_LT(dropped, 1.25 * whole);
 }
 

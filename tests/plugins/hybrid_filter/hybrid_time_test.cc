@@ -205,7 +205,7 @@ TEST(GravityMonitorTime, DurationsAreSecondsAtAnyRate) {
   // QRI after debounce_s of raw accepts; the lock-out and re-acquisition after lockout_s and
   // reacquire_s without an accept; at 100 and 400 Hz the same times (to one sample).
   for (double rate : {100.0, 400.0}) {
-    GravityMonitorConfig c;
+    GravityMonitorConfig c = GravityMonitorConfig::seed();
     c.debounce_s = 0.05;
     c.reacquire_s = 2.0;
     GravityMonitor f1(c);
@@ -231,7 +231,7 @@ TEST(GravityMonitorTime, DurationsAreSecondsAtAnyRate) {
 }
 
 TEST(GravityMonitorTime, LongGapRestartsTheDebounce) {
-  GravityMonitorConfig c;
+  GravityMonitorConfig c = GravityMonitorConfig::seed();
   c.debounce_s = 0.05;
   GravityMonitor f1(c);
   SampleClock clock(0.5);

@@ -1,8 +1,8 @@
-// Rest detection for the attitude estimator (ALGORITHM §13.6; the thresholds of VQF, Laidig &
-// Seel 2023): the sensor is at rest when, for at least `min_duration` seconds, every gyro sample
-// stays within `gyro_threshold` of the low-passed gyro, every accelerometer sample within
-// `accel_threshold` of the low-passed accelerometer, and the low-passed gyro itself is below
-// `gyro_max` (a slow turn is not rest, whatever its steadiness).
+// Rest detection, shared by the attitude estimator and the gravity monitor (ALGORITHM §13.6; the
+// thresholds of VQF, Laidig & Seel 2023): the sensor is at rest when, for at least `min_duration`
+// seconds, every gyro sample stays within `gyro_threshold` of the low-passed gyro, every
+// accelerometer sample within `accel_threshold` of the low-passed accelerometer, and the low-passed
+// gyro itself is below `gyro_max` (a slow turn is not rest, whatever its steadiness).
 //
 // The low-pass is two cascaded first-order sections of time constant `filter_time`, discretised
 // exactly for each sample's own dt (α = 1 − e^(−dt/τ)), so irregular and dropped samples need no
@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-namespace fusegraph::attitude {
+namespace fusegraph {
 
 struct RestDetectorParams {
   double gyro_threshold = 2.0 * 0.017453292519943295;  // rad/s (2 °/s)
@@ -69,6 +69,8 @@ class RestDetector {
   bool at_rest() const { return rest_; }
   /// The low-passed gyro: the bias measurement while at_rest().
   const Eigen::Vector3d& gyro_lowpass() const { return gyro_lp_[1]; }
+  /// The low-passed accelerometer: the specific force of gravity while at_rest().
+  const Eigen::Vector3d& accel_lowpass() const { return accel_lp_[1]; }
   const RestDetectorParams& params() const { return params_; }
 
  private:
@@ -84,4 +86,4 @@ class RestDetector {
   bool started_ = false, rest_ = false, have_accel_ = false;
 };
 
-}  // namespace fusegraph::attitude
+}  // namespace fusegraph
