@@ -18,6 +18,7 @@ constexpr double kPresizedRate = 1000.0;  // Hz
 }  // namespace
 
 void HybridOrientationEstimator::configure(const HybridConfig& config) {
+  configured_ = config;
   config_ = config;
   clock_.configure(config_.max_gap_s, config_.gap_ratio);  // throws on bad bounds
   angle_.configure(config_.angle);
@@ -41,6 +42,7 @@ void HybridOrientationEstimator::update_median_dependent() {
 }
 
 void HybridOrientationEstimator::reset() {
+  config_ = configured_;  // what a rest measured is state: forget it (issue 11)
   angle_.configure(config_.angle);
   drift_.configure(config_.drift);
   e_ring_.clear();

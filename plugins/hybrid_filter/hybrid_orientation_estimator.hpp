@@ -123,7 +123,11 @@ class HybridOrientationEstimator {
 
   const HybridOutput& step(const HybridInput& in);
 
-  const HybridConfig& config() const { return config_; }
+  /// The configuration as given to configure(); reset() returns to it.
+  const HybridConfig& config() const { return configured_; }
+  /// The configuration in use: config() with what a start-up rest measured (noise levels, ĝ,
+  /// P_d,0; ALGORITHM §13.1). State, not configuration: reset() discards it.
+  const HybridConfig& effective_config() const { return config_; }
   const HybridOutput& output() const { return out_; }
   const AngleFilter& angle_filter() const { return angle_; }
   const DriftFilter& drift_filter() const { return drift_; }
@@ -146,7 +150,8 @@ class HybridOrientationEstimator {
   Eigen::Matrix2d drift_measurement_covariance(int n, const Eigen::Matrix<double, 2, 3>& j,
                                                const Eigen::Matrix3d& e) const;
 
-  HybridConfig config_;
+  HybridConfig configured_;  // fixed after configure()
+  HybridConfig config_;      // configured_ plus what the start-up rest measured
   AngleFilter angle_;
   DriftFilter drift_;
   SampleClock clock_;

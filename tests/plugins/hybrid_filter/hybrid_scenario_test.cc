@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include "fusegraph/math/rotation.hpp"
 #include "fusegraph/math/sample_clock.hpp"
@@ -219,6 +220,42 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
   const RunResult r = run(data, s, hc);
   std::printf("init_from_rest: inclination RMSE %.3f°\n", r.rmse_deg);
   EXPECT_LT(r.rmse_deg, 1.0);
+}
+
+// What a start-up rest measures is state (issue 11): reset() goes back to the configured noise
+// levels, and the same log then gives the same estimates again, sample for sample.
+TEST(HybridScenario, ResetForgetsWhatTheRestMeasured) {
+  GaitScenario s;
+  s.duration = 8.0;
+  s.rest_start = 5.0;
+  s.sigma_accel = 0.05;
+  const auto data = generate_gait(s);
+  HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
+  hc.angle.sigma_accel = Eigen::Matrix3d::Identity() * 0.0147 * 0.0147;
+  hc.init_rest_s = 2.0;
+  HybridOrientationEstimator est(hc);
+  auto pass = [&] {
+    std::vector<Eigen::Vector4d> q;
+    for (const auto& d : data) {
+      HybridInput in;
+      in.stamp = d.t;
+      in.gyro = d.gyro;
+      in.accel = d.accel;
+      in.qri = true;
+      q.push_back(est.step(in).quaternion);
+    }
+    return q;
+  };
+  const auto first = pass();
+  const double learned = est.angle_filter().config().sigma_accel(0, 0);
+  EXPECT_NEAR(std::sqrt(learned), s.sigma_accel, 0.1 * s.sigma_accel) << "the rest was measured";
+  EXPECT_EQ(est.config().angle.sigma_accel, hc.angle.sigma_accel) << "config() is as configured";
+  est.reset();
+  EXPECT_EQ(est.angle_filter().config().sigma_accel, hc.angle.sigma_accel);
+  EXPECT_EQ(est.effective_config().drift.p0, hc.drift.p0);
+  const auto second = pass();
+  ASSERT_EQ(first.size(), second.size());
+  for (std::size_t k = 0; k < first.size(); ++k) ASSERT_EQ(first[k], second[k]) << k;
 }
 
 }  // namespace
