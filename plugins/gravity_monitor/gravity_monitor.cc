@@ -109,7 +109,9 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
     const double e = accel.norm() - g_hat_;
     out_.innovation = e;
     raw = e * e <= config_.kappa * config_.kappa * s;  // covariance test, §5.3
-    if (config_.gyro_gate > 0.0)
+    // The gate needs a gyro: without one connected it is off (issue 13 item 6: QRI stayed 0 on
+    // every sample); a connected gyro's missing sample fails it.
+    if (config_.gyro_gate > 0.0 && gyro != nullptr)
       raw = raw && gyro_ok && gyro->squaredNorm() < config_.gyro_gate * config_.gyro_gate;
     if (config_.vector_test && gyro_ok) {
       const bool vector_ok = vector_test(accel, *gyro, g_hat_, long_gap ? 0.0 : dt, median_dt);

@@ -17,6 +17,7 @@
 //
 // Optional tests, ANDed with the norm test (§5.3 [E]):
 //  - gyro gate ("low speed"): ‖ω‖ < ω_qs (ALGORITHM §13.3, the guard against false accepts).
+//    Off when no gyro is connected (gyro == nullptr); a connected gyro's NaN sample fails it.
 //  - vector Mahalanobis test d² = rᵀ S_a⁻¹ r ≤ χ²₃(0.99) = 11.34, r = a − ĝ·û.
 //    Deviation from §5.3, stated: §5.3 takes û = u(θ̂⁻) and P_θ from the angle filter F3; as a
 //    graph node F1 has no access to F3 without a cycle, so F1 tracks its own gravity direction û

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <numbers>
 #include <random>
 
@@ -160,6 +161,21 @@ TEST(GravityMonitor, GyroGateAndVectorTest) {
   for (int k = 0; k < 40; ++k) f1.step(tilted, &still, kT, kT);
   EXPECT_TRUE(f1.output().raw);
   EXPECT_EQ(f1.lockouts(), 1);
+}
+
+// Issue 13 item 6: with the default gyro gate and no gyro connected (the node passes null), the
+// gate is off and the norm test and debounce decide; a connected gyro's NaN sample still fails it.
+TEST(GravityMonitor, GyroGateIsOffWithoutAGyro) {
+  GravityMonitor f1{GravityMonitorConfig{}};
+  ASSERT_GT(f1.config().gyro_gate, 0.0);
+  const Eigen::Vector3d a(0, 0, 9.80665);
+  int qri = 0;
+  for (int k = 0; k < 100; ++k) qri += f1.step(a, nullptr, k == 0 ? 0.0 : kT, kT).qri;
+  // Debounce 50 ms: the first sample has no dt and covers nothing, each later one 5 ms, so the
+  // accepts cover 50 ms (to half a sample) from index 10 on.
+  EXPECT_EQ(qri, 100 - 10);
+  const Eigen::Vector3d nan_gyro = Eigen::Vector3d::Constant(std::nan(""));
+  EXPECT_FALSE(f1.step(a, &nan_gyro, kT, kT).raw);
 }
 
 TEST(DriftFilter, SeedForgettingDrivesGainToIdentity) {
