@@ -2,6 +2,8 @@
 # the plugin loader. Plugins are linked statically (basic + the test nodes) except in the loader
 # test, which opens real and deliberately broken modules.
 fusegraph_add_test(params_test SOURCES params_test.cc)
+# The YAML reader against hostile documents: self-aliases, alias bombs, deep nesting, big maps.
+fusegraph_add_test(yaml_tree_test SOURCES yaml_tree_test.cc)
 fusegraph_add_test(graph_test SOURCES graph_test.cc graph_test_nodes.cc
   LIBRARIES basic_objects plugin_entry fusegraph_test_support)
 fusegraph_add_test(output_ports_test SOURCES output_ports_test.cc
