@@ -132,6 +132,12 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
                          "a longer gap between stamps is not integrated: the tilt is re-acquired "
                          "at the next quasi-static (standard: accelerometer) sample",
                          Check::positive(), "s");
+  c.gyro_max = p.number("gyro_max", c.gyro_max,
+                        "sensor range: a gyro reading beyond it (any axis) is skipped as a fault",
+                        Check::positive(), "rad/s");
+  c.accel_max = p.number("accel_max", c.accel_max,
+                         "sensor range: an accelerometer reading beyond it gives no update",
+                         Check::positive(), "m/s²");
   config_ = c;
 
   ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s");
@@ -241,9 +247,14 @@ void HybridFilterNode::report(Report& r) const {
     r.count("forgetting steps (γ_f = 0)", forgetting_);
   }
   if (estimator_.missing_gyro() > 0)
-    r.count("gyro missing or non-finite", estimator_.missing_gyro(), "step skipped");
+    r.count("gyro missing, non-finite or beyond gyro_max", estimator_.missing_gyro(),
+            "step skipped");
   if (estimator_.missing_accel() > 0)
-    r.count("accel missing or non-finite", estimator_.missing_accel(), "no update");
+    r.count("accel missing, non-finite or beyond accel_max", estimator_.missing_accel(),
+            "no update");
+  if (estimator_.state_resets() > 0) {
+    r.count("state resets", estimator_.state_resets(), "the state went non-finite: re-acquired");
+  }
   if (estimator_.window_mismatch() > 0) {
     r.count("windows longer than the QRI run", estimator_.window_mismatch(), "γ_d forced to 0");
   }

@@ -69,6 +69,7 @@ void HybridOrientationEstimator::reset() {
   out_ = HybridOutput{};
   missing_gyro_ = 0;
   missing_accel_ = 0;
+  state_resets_ = 0;
   window_mismatch_ = 0;
   publish();
   out_.initializing = initializing_;
@@ -108,6 +109,24 @@ void HybridOrientationEstimator::finish_rest_initialisation() {
   const Eigen::Vector3d bias =
       config_.mode == HybridMode::kHybrid ? rest_gyro_.mean() : Eigen::Vector3d::Zero();
   initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0), bias);
+}
+
+bool HybridOrientationEstimator::state_finite() const {
+  return angle_.quaternion().coeffs().allFinite() && angle_.covariance().allFinite() &&
+         drift_.state().allFinite() && drift_.covariance().allFinite();
+}
+
+// The state went non-finite (inputs inside the range cannot do that, but a range set to infinity
+// can): back to the configured start, the tilt re-acquired from the next quasi-static sample as
+// after a long gap. Counted; the outputs stay finite throughout.
+void HybridOrientationEstimator::recover() {
+  angle_.configure(config_.angle);
+  drift_.configure(config_.drift);
+  e_ring_.clear();
+  tilt_ring_.clear();
+  stamp_ring_.clear();
+  reacquire_ = true;
+  ++state_resets_;
 }
 
 void HybridOrientationEstimator::publish() {
@@ -157,8 +176,10 @@ Eigen::Matrix2d HybridOrientationEstimator::drift_measurement_covariance(
 }
 
 const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
-  if (!in.gyro.allFinite()) {  // cannot propagate: hold the state, count; the next sample's dt
-    ++missing_gyro_;           // spans this one
+  // A missing, non-finite or out-of-range gyro sample cannot be propagated: hold the state and
+  // count it; the next sample's dt spans this one.
+  if (!in.gyro.allFinite() || in.gyro.cwiseAbs().maxCoeff() > config_.gyro_max) {
+    ++missing_gyro_;
     return out_;
   }
   const SampleClock::Step tick = clock_.tick(in.stamp);
@@ -169,7 +190,8 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   const bool long_gap = tick == SampleClock::Step::kLongGap;
   const double elapsed_dt = clock_.dt();          // 0 for the first stamp
   const double dt = long_gap ? 0.0 : elapsed_dt;  // integrated by F3 and φ_g
-  const bool accel_ok = in.accel.allFinite() && in.accel.squaredNorm() > 0.0;
+  const bool accel_ok = in.accel.allFinite() && in.accel.squaredNorm() > 0.0 &&
+                        in.accel.cwiseAbs().maxCoeff() <= config_.accel_max;
   if (!accel_ok) ++missing_accel_;
   if (initializing_) {
     if (rest_accel_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
@@ -306,6 +328,11 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     angle_.skip();
   }
   out_.gamma_theta = gamma_theta;
+  if (!state_finite()) {
+    recover();
+    omega_corr.setZero();
+    p_d = drift_.euler_rate_covariance(e12);
+  }
   publish();
   out_.drift = drift_.euler_rate_drift(e12);
   out_.gyro_bias = omega_corr;

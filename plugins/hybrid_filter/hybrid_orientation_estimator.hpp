@@ -75,6 +75,11 @@ struct HybridConfig {
   bool internal_window = true;  // run FOAW here when no external window is given
   double init_rest_s = 0.0;     // s of start-up rest used for initialisation; 0 = off
   double max_gap_s = 0.5;       // s: a longer gap re-acquires the tilt
+  // Sensor range (issue 13 item 5): a reading beyond it is a fault, not a motion; the gyro sample
+  // is skipped like a missing one, the accelerometer sample gives no update. 2000 °/s and 16 g,
+  // the widest ranges of common MEMS IMUs.
+  double gyro_max = 35.0;                            // rad/s, per axis
+  double accel_max = 160.0;                          // m/s², per axis
   double gap_ratio = SampleClock::kDefaultGapRatio;  // dt > ratio × median dt is a gap
   bool publish_euler = true;  // false: HybridOutput::euler is not filled (saves three atan2)
 };
@@ -141,10 +146,14 @@ class HybridOrientationEstimator {
   std::int64_t missing_gyro() const { return missing_gyro_; }
   std::int64_t missing_accel() const { return missing_accel_; }
   std::int64_t window_mismatch() const { return window_mismatch_; }
+  /// Times the state went non-finite and was re-initialised (from the next quasi-static sample).
+  std::int64_t state_resets() const { return state_resets_; }
 
  private:
   void finish_rest_initialisation();
   void publish();
+  bool state_finite() const;
+  void recover();
   void update_median_dependent();
   void push_window_sample(const Eigen::Vector2d& tilt, const Eigen::Vector2d& r12, double dt);
   Eigen::Matrix2d drift_measurement_covariance(int n, const Eigen::Matrix<double, 2, 3>& j,
@@ -174,6 +183,7 @@ class HybridOrientationEstimator {
   std::int64_t missing_gyro_ = 0;
   std::int64_t missing_accel_ = 0;
   std::int64_t window_mismatch_ = 0;
+  std::int64_t state_resets_ = 0;
 };
 
 }  // namespace fusegraph::hybrid

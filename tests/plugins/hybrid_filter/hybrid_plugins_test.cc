@@ -189,8 +189,9 @@ connections:
   text.replace(text.find("OUT"), 3, out);
   Graph g = Graph::from_yaml(text, "standard.yaml", tmp_.root().string(), static_graph_options());
   const RunSummary summary = g.run();
-  EXPECT_EQ(test_support::report_count(summary, "kf", "accel missing or non-finite"),
-            static_cast<std::int64_t>(data.size() / 50));
+  EXPECT_EQ(
+      test_support::report_count(summary, "kf", "accel missing, non-finite or beyond accel_max"),
+      static_cast<std::int64_t>(data.size() / 50));
   std::vector<std::string> header;
   const auto rows = read(out, &header);
   hybrid::HybridConfig hc;

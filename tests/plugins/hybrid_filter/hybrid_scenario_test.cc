@@ -3,8 +3,11 @@
 // initialisation from rest.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "fusegraph/math/rotation.hpp"
@@ -220,6 +223,52 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
   const RunResult r = run(data, s, hc);
   std::printf("init_from_rest: inclination RMSE %.3f°\n", r.rmse_deg);
   EXPECT_LT(r.rmse_deg, 1.0);
+}
+
+// Issue 13 item 5: one gyro sample of 1e154 rad/s emptied 4 000 of 6 000 rows. With the default
+// sensor range it is skipped and counted. With the range lifted, a sample of 1e300 rad/s (whose
+// norm overflows) turns the state non-finite, and the guard re-initialises it. Either way every
+// output stays finite and the tilt is under 1° from 5 s after the spike on (re-acquired at the
+// next quasi-static sample).
+TEST(HybridScenario, AnAbsurdGyroSampleIsRejectedOrRecoveredFrom) {
+  GaitScenario s;
+  s.duration = 30.0;
+  const auto data = generate_gait(s);
+  const std::size_t spike = data.size() / 2;
+  const std::pair<double, double> cases[] = {{35.0, 1e154},
+                                             {std::numeric_limits<double>::infinity(), 1e300}};
+  for (const auto& [range, value] : cases) {
+    HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
+    hc.gyro_max = range;
+    GravityMonitor f1(monitor_for(s));
+    SampleClock clock;
+    HybridOrientationEstimator est(hc);
+    est.initialize(data[0].euler, Eigen::Vector3d::Zero());
+    double worst_after = 0.0;
+    for (std::size_t k = 0; k < data.size(); ++k) {
+      HybridInput in;
+      in.stamp = data[k].t;
+      in.gyro = data[k].gyro;
+      in.accel = data[k].accel;
+      if (k == spike) in.gyro(0) = value;
+      clock.tick(data[k].t);
+      const auto& m = f1.step(in.accel, &in.gyro, clock.dt(), clock.median_dt());
+      in.qri = m.qri;
+      in.gamma_f = m.gamma_f;
+      const auto& o = est.step(in);
+      ASSERT_TRUE(o.euler.allFinite() && o.quaternion.allFinite() && o.p_theta.allFinite() &&
+                  o.drift.allFinite() && o.p_drift.allFinite() && o.gyro_bias.allFinite())
+          << "range " << range << ", k = " << k;
+      if (data[k].t > data[spike].t + 5.0) {
+        const Eigen::Quaterniond q(o.quaternion(0), o.quaternion(1), o.quaternion(2),
+                                   o.quaternion(3));
+        worst_after = std::max(worst_after, test::inclination_error_deg(q, data[k].q));
+      }
+    }
+    EXPECT_EQ(est.missing_gyro(), std::isfinite(range) ? 1 : 0) << range;
+    EXPECT_EQ(est.state_resets(), std::isfinite(range) ? 0 : 1) << range;
+    EXPECT_LT(worst_after, 1.0) << "range " << range;
+  }
 }
 
 // What a start-up rest measures is state (issue 11): reset() goes back to the configured noise
