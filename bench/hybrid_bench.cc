@@ -63,10 +63,13 @@ class MemoryImuSource final : public Source {
 };
 FUSEGRAPH_REGISTER_NODE(MemoryImuSource, "bench_memory_imu", "in-memory gait replay (bench)");
 
+// variant 0: the seed's tests plus the gyro gate; 1: and the vector test; 2: the defaults (gyro
+// gate, vector test, rest detector).
 void BM_GravityMonitor(benchmark::State& state) {
   hybrid::GravityMonitorConfig c = hybrid::GravityMonitorConfig::seed();
   c.gyro_gate = 1.5;
   c.vector_test = state.range(0) != 0;
+  if (state.range(0) == 2) c = hybrid::GravityMonitorConfig{};
   hybrid::GravityMonitor f1(c);
   std::size_t k = 0;
   for (auto _ : state) {
@@ -75,7 +78,7 @@ void BM_GravityMonitor(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_GravityMonitor)->Arg(0)->Arg(1)->ArgName("vector_test");
+BENCHMARK(BM_GravityMonitor)->Arg(0)->Arg(1)->Arg(2)->ArgName("variant");
 
 // FOAW on a static noisy signal (windows reach N: the worst case), 2 channels.
 template <bool kLinear>
