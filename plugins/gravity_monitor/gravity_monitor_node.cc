@@ -81,6 +81,10 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
       "init_from_rest_s", 0.0,
       "estimate ĝ, sigma_accel (and sigma_gyro) from this much start-up rest (0 = off, §13.1)",
       Check::nonnegative(), "s");
+  init_wait_s_ = p.number("init_wait_s", 10.0,
+                          "init_from_rest_s: a start-up window that is not rest (motion) is "
+                          "skipped; without a rest by this time the configured values stay",
+                          Check::positive(), "s");
   max_gap_s_ = p.number("max_gap_s", 0.5,
                         "a longer gap between stamps re-acquires: QRI must be earned again and "
                         "the vector test re-seeds its direction",
@@ -104,6 +108,9 @@ void GravityMonitorNode::start() {
   rest_.clear();
   rest_gyro_.clear();
   rest_start_ = 0.0;
+  init_start_ = 0.0;
+  rest_windows_rejected_ = 0;
+  rest_not_found_ = false;
   initializing_ = init_rest_s_ > 0.0;
   samples_ = qri_samples_ = gamma_f_zero_ = missing_ = 0;
 }
@@ -125,15 +132,27 @@ void GravityMonitorNode::step(const Tick& tick) {
   if (!accel.allFinite()) ++missing_;
   const double median = clock_.median_dt();
   if (initializing_) {  // start-up rest (§13.1): QRI = 0 until the statistics are in
+    if (s == SampleClock::Step::kFirst) init_start_ = clock_.stamp();
     if (rest_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
     rest_.add(accel);
     if (have_gyro) rest_gyro_.add(gyro);
     // The rest covers init_from_rest_s once its samples (one median dt each) do, to half a
     // sample: lround(init_from_rest_s / T̄) samples of a regular log.
     if (median > 0.0 && clock_.stamp() - rest_start_ + median >= init_rest_s_ - 0.5 * median) {
-      monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()),
-                                   std::sqrt(rest_gyro_.variance().mean()));
-      initializing_ = false;
+      // Only a window that looks like rest sets the statistics (issue 13 item 7); motion starts
+      // a new window, and after init_wait_s without rest the configured values stay.
+      if (looks_like_rest(rest_, have_gyro ? &rest_gyro_ : nullptr)) {
+        monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()),
+                                     std::sqrt(rest_gyro_.variance().mean()));
+        initializing_ = false;
+      } else if (clock_.stamp() - init_start_ + median >= init_wait_s_ - 0.5 * median) {
+        rest_not_found_ = true;
+        initializing_ = false;
+      } else {
+        ++rest_windows_rejected_;
+        rest_.clear();
+        rest_gyro_.clear();
+      }
     }
     qri_out_.set(0.0, t);
     gamma_f_out_.set(1.0, t);
@@ -166,6 +185,10 @@ void GravityMonitorNode::report(Report& r) const {
   if (missing_ > 0) r.count("accel missing or non-finite", missing_, "treated as not quasi-static");
   if (monitor_.reacquisitions() > 0) r.count("re-acquisitions", monitor_.reacquisitions());
   if (monitor_.lockouts() > 0) r.count("vector-test lock-outs", monitor_.lockouts());
+  if (rest_windows_rejected_ > 0) {
+    r.count("start-up windows that were not rest", rest_windows_rejected_,
+            rest_not_found_ ? "no rest found: the configured ĝ and noise kept" : "skipped");
+  }
   if (monitor_.rest_reseeds() > 0) {
     r.count("rest re-seeds of ĝ", monitor_.rest_reseeds(), "the norm test rejected a rest");
   }

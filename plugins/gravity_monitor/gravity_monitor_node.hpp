@@ -40,6 +40,10 @@ class GravityMonitorNode final : public Node {
   double max_gap_s_ = 0.5;    // s
   SampleClock clock_;
   double rest_start_ = 0.0;  // stamp of the first rest sample
+  double init_start_ = 0.0;  // stamp of the first sample
+  double init_wait_s_ = 10.0;
+  std::int64_t rest_windows_rejected_ = 0;
+  bool rest_not_found_ = false;
   RestStatistics<3> rest_, rest_gyro_;
   bool initializing_ = false;
   std::int64_t samples_ = 0, qri_samples_ = 0, gamma_f_zero_ = 0, missing_ = 0;

@@ -128,6 +128,10 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
       p.number("init_from_rest_s", 0.0,
                "estimate Σ_a, Σ_ω, gyro bias, tilt and d from this much start-up rest (0 = off)",
                Check::nonnegative(), "s");
+  c.init_wait_s = p.number("init_wait_s", c.init_wait_s,
+                           "init_from_rest_s: a start-up window that is not rest (motion) is "
+                           "skipped; without a rest by this time the configured noise is used",
+                           Check::positive(), "s");
   c.max_gap_s = p.number("max_gap_s", 0.5,
                          "a longer gap between stamps is not integrated: the tilt is re-acquired "
                          "at the next quasi-static (standard: accelerometer) sample",
@@ -252,6 +256,11 @@ void HybridFilterNode::report(Report& r) const {
   if (estimator_.missing_accel() > 0)
     r.count("accel missing, non-finite or beyond accel_max", estimator_.missing_accel(),
             "no update");
+  if (estimator_.rest_windows_rejected() > 0) {
+    r.count("start-up windows that were not rest", estimator_.rest_windows_rejected(),
+            estimator_.rest_not_found() ? "no rest found: started from the configured noise"
+                                        : "skipped");
+  }
   if (estimator_.state_resets() > 0) {
     r.count("state resets", estimator_.state_resets(), "the state went non-finite: re-acquired");
   }

@@ -70,6 +70,9 @@ void HybridOrientationEstimator::reset() {
   missing_gyro_ = 0;
   missing_accel_ = 0;
   state_resets_ = 0;
+  rest_windows_rejected_ = 0;
+  rest_not_found_ = false;
+  init_start_ = 0.0;
   window_mismatch_ = 0;
   publish();
   out_.initializing = initializing_;
@@ -194,6 +197,7 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
                         in.accel.cwiseAbs().maxCoeff() <= config_.accel_max;
   if (!accel_ok) ++missing_accel_;
   if (initializing_) {
+    if (tick == SampleClock::Step::kFirst) init_start_ = clock_.stamp();
     if (rest_accel_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
     if (accel_ok) rest_accel_.add(in.accel);
     rest_gyro_.add(in.gyro);
@@ -207,7 +211,19 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     // samples on a regular log).
     const double covered = clock_.stamp() - rest_start_ + median_dt_;
     if (median_dt_ > 0.0 && covered >= config_.init_rest_s - 0.5 * median_dt_) {
-      finish_rest_initialisation();
+      if (looks_like_rest(rest_accel_, &rest_gyro_)) {
+        finish_rest_initialisation();
+      } else if (clock_.stamp() - init_start_ + median_dt_ >=
+                 config_.init_wait_s - 0.5 * median_dt_) {  // covered, as the window
+        // No rest in sight: the configured noise levels, zero bias, the window's tilt.
+        rest_not_found_ = true;
+        const Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(rest_accel_.mean());
+        initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0), Eigen::Vector3d::Zero());
+      } else {  // motion: this window is not rest; look again from the next sample
+        ++rest_windows_rejected_;
+        rest_accel_.clear();
+        rest_gyro_.clear();
+      }
     }
     out_.initializing = initializing_;
     out_.dt = dt;

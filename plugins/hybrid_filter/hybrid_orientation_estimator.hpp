@@ -32,11 +32,15 @@
 // sample (standard); until then F3 propagates with the gyro and does not update. F2 keeps its
 // bias estimate; its P grows by q_d over the gap.
 //
-// Initialisation from rest (`init_rest_s` seconds, ALGORITHM §13.1): the first samples are
-// assumed static; their statistics set Σ_a, Σ_ω (diagonal), the initial gyro bias (F2), the
-// initial tilt (F3), g, and the FOAW band d = 5·σ_θ. Until then the output is the tilt of the
-// running accelerometer mean (yaw 0) and the filters do not run. Noise defaults otherwise come
-// from the configuration and must be set from the data (§13.1: BROAD is 2.5–3× §5.7).
+// Initialisation from rest (`init_rest_s` seconds, ALGORITHM §13.1): the statistics of the first
+// init_rest_s seconds that look like rest (fusegraph::looks_like_rest: accelerometer and gyro
+// steady, no steady turn; a window that fails starts again at the next sample) set Σ_a, Σ_ω
+// (diagonal), the initial gyro bias (F2), the initial tilt (F3), g, and the FOAW band d = 5·σ_θ.
+// Until then the output is the tilt of the running accelerometer mean (yaw 0) and the filters do
+// not run. If no rest is found within `init_wait_s`, the filters start from the configured noise
+// levels, zero bias and the tilt of the last window's mean (counted: a log that starts in motion
+// is not learnt as rest, issue 13 item 7). Noise defaults otherwise come from the
+// configuration and must be set from the data (§13.1: BROAD is 2.5–3× §5.7).
 //
 // Bad input: a non-finite gyro sample → the step is skipped (state held, the clock not ticked,
 // so the next sample bridges the interval), counted; a non-finite accelerometer sample → treated
@@ -74,6 +78,7 @@ struct HybridConfig {
   double kappa_r = 2.0;         // κ_R, window-overlap inflation of R_d
   bool internal_window = true;  // run FOAW here when no external window is given
   double init_rest_s = 0.0;     // s of start-up rest used for initialisation; 0 = off
+  double init_wait_s = 10.0;    // s: without a rest by then, start from the configuration
   double max_gap_s = 0.5;       // s: a longer gap re-acquires the tilt
   // Sensor range (issue 13 item 5): a reading beyond it is a fault, not a motion; the gyro sample
   // is skipped like a missing one, the accelerometer sample gives no update. 2000 °/s and 16 g,
@@ -148,6 +153,9 @@ class HybridOrientationEstimator {
   std::int64_t window_mismatch() const { return window_mismatch_; }
   /// Times the state went non-finite and was re-initialised (from the next quasi-static sample).
   std::int64_t state_resets() const { return state_resets_; }
+  /// Start-up windows that did not look like rest, and whether the wait for one gave up.
+  std::int64_t rest_windows_rejected() const { return rest_windows_rejected_; }
+  bool rest_not_found() const { return rest_not_found_; }
 
  private:
   void finish_rest_initialisation();
@@ -171,6 +179,9 @@ class HybridOrientationEstimator {
   int window_cap_ = 1;
   bool reacquire_ = false;   // a long gap happened: re-initialise the tilt at the next chance
   double rest_start_ = 0.0;  // stamp of the first rest sample
+  double init_start_ = 0.0;  // stamp of the first sample of the initialisation
+  std::int64_t rest_windows_rejected_ = 0;
+  bool rest_not_found_ = false;
   std::int64_t reacquisitions_ = 0;
   Eigen::Vector2d phi_g_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_tilt_ = Eigen::Vector2d::Zero();

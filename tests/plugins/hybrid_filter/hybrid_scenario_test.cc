@@ -206,6 +206,7 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
     EXPECT_EQ(est.step(in).initializing, k < rest_samples - 1) << k;
   }
   EXPECT_FALSE(est.output().initializing);
+  EXPECT_EQ(est.rest_windows_rejected(), 0) << "the start-up rest is rest";
   const auto& ac = est.angle_filter().config();
   for (int i = 0; i < 3; ++i) {
     // Sample std of 800 samples: relative SE ≈ 1/sqrt(2·800) = 2.5 %; allow 4 SE.
@@ -223,6 +224,35 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
   const RunResult r = run(data, s, hc);
   std::printf("init_from_rest: inclination RMSE %.3f°\n", r.rmse_deg);
   EXPECT_LT(r.rmse_deg, 1.0);
+}
+
+// Issue 13 item 7: a log that starts in motion (a walk from the first sample) must not be learnt
+// as rest. Every start-up window is rejected (the gait's rates and accelerations are far above the
+// rest bounds), and after init_wait_s the filters start from the configured noise with zero bias,
+// where learning the walk as rest made the bias the walk's mean rate.
+TEST(HybridScenario, AStartInMotionIsNotLearntAsRest) {
+  GaitScenario s;
+  s.duration = 20.0;
+  s.rest_start = 0.0;
+  const auto data = generate_gait(s);
+  HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
+  hc.init_rest_s = 1.0;
+  hc.init_wait_s = 5.0;
+  HybridOrientationEstimator est(hc);
+  double started = -1.0;
+  for (const auto& d : data) {
+    HybridInput in;
+    in.stamp = d.t;
+    in.gyro = d.gyro;
+    in.accel = d.accel;
+    in.qri = true;
+    if (!est.step(in).initializing && started < 0.0) started = d.t;
+  }
+  EXPECT_TRUE(est.rest_not_found());
+  // Windows of 1 s ending at 1, 2, 3, 4 s rejected; the one ending at 5 s gives up.
+  EXPECT_EQ(est.rest_windows_rejected(), 4);
+  EXPECT_NEAR(started, 5.0, 2.0 / s.rate);
+  EXPECT_EQ(est.effective_config().angle.sigma_accel, hc.angle.sigma_accel);
 }
 
 // Issue 13 item 5: one gyro sample of 1e154 rad/s emptied 4 000 of 6 000 rows. With the default

@@ -45,4 +45,23 @@ class RestStatistics {
   Vector m2_ = Vector::Zero();
 };
 
+/// Whether start-up statistics can be rest (issue 13 item 7: a log that starts in motion must not
+/// be learnt as rest, its motion as gyro bias). Bounds far above sensor noise and far below
+/// motion: every accelerometer axis's std under `accel_std` (m/s²), every gyro axis's std under
+/// `gyro_std` and the mean rate under `gyro_mean` (rad/s; a slow steady turn is not a bias).
+struct RestCriteria {
+  double accel_std = 0.5;   // m/s²: walking gives 1–3, MEMS noise 0.01–0.05
+  double gyro_std = 0.035;  // rad/s (2 °/s): MEMS noise per sample 1e-3–5e-3
+  double gyro_mean = 0.1;   // rad/s (5.7 °/s): above any MEMS gyro's bias after turn-on
+};
+
+inline bool looks_like_rest(const RestStatistics<3>& accel, const RestStatistics<3>* gyro,
+                            const RestCriteria& c = {}) {
+  if (accel.count() < 2) return false;
+  if ((accel.variance().array() > c.accel_std * c.accel_std).any()) return false;
+  if (gyro == nullptr || gyro->count() < 2) return true;
+  return (gyro->variance().array() <= c.gyro_std * c.gyro_std).all() &&
+         gyro->mean().norm() <= c.gyro_mean;
+}
+
 }  // namespace fusegraph
