@@ -125,6 +125,13 @@ void AttitudeFilter::end_acquisition(bool at_rest) {
   acquired_once_ = true;
 }
 
+// a was measured accel_delay before this sample: R(t − d)·a = R(t)·exp(−[ω]× d)·a, to first
+// order in the few milliseconds of d (the acquisition and the loop see the same compensation).
+Eigen::Vector3d AttitudeFilter::delay_compensated(const Eigen::Vector3d& accel,
+                                                  const Eigen::Vector3d& gyro) const {
+  return accel - ((gyro - bias_) * params_.accel_delay).cross(accel);
+}
+
 void AttitudeFilter::correct(bool rest) {
   const double t = interval_time_;
   p_.propagate(transition_);
@@ -132,6 +139,7 @@ void AttitudeFilter::correct(bool rest) {
                        params_.estimate_bias ? q_bias_ : 0.0, bias_cap_);
   if (interval_has_accel_) {
     correct_velocity((rest ? params_.rest_velocity_noise * params_.rest_velocity_noise : r_c_) / t);
+    corrected_ = true;
   }
   if (rest && params_.estimate_bias) {
     correct_bias_at_rest(params_.rest_bias_noise * params_.rest_bias_noise / t);
@@ -205,6 +213,7 @@ void AttitudeFilter::integrate(const Eigen::Vector3d& gyro, double dt, int steps
 
 SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d* accel_in,
                                  double dt, bool quasi_static_evidence, double nominal_dt) {
+  corrected_ = false;  // true only on a sample whose correction used a velocity measurement
   if (!within(gyro, params_.gyro_max)) return SampleUse::kRejected;
   if (initialized_ && !(dt > 0.0 && std::isfinite(dt))) return SampleUse::kRejected;
   const Eigen::Vector3d* accel =
@@ -233,7 +242,7 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
     if (accel == nullptr) return SampleUse::kPropagated;
     const bool quasi_static_now = quasi_static_evidence || quasi_static(gyro, *accel);
     still_time_ = quasi_static_now ? still_time_ + dt : 0.0;
-    accumulate(*accel, dt, still_time_ >= params_.quasi_static_min);
+    accumulate(delay_compensated(*accel, gyro), dt, still_time_ >= params_.quasi_static_min);
     if (acquisition_.time_all >= params_.acquire || at_rest) end_acquisition(at_rest);
     return SampleUse::kUpdated;
   }
@@ -248,9 +257,7 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   interval_time_ += dt;
   SampleUse use = SampleUse::kPropagated;
   if (accel != nullptr) {
-    // a was measured accel_delay before this sample: R(t − d)·a = R(t)·exp(−[ω]× d)·a.
-    const Eigen::Vector3d a = *accel - ((gyro - bias_) * params_.accel_delay).cross(*accel);
-    const Eigen::Vector2d accel_world = r_xy * a;
+    const Eigen::Vector2d accel_world = r_xy * delay_compensated(*accel, gyro);
     if (steps == 1 || !have_last_accel_) {
       velocity_ += accel_world * dt;
     } else {  // ∫ a dt over the drop-out with a linearly interpolated a (as for the rate)
@@ -262,8 +269,7 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
     interval_has_accel_ = true;
     use = SampleUse::kUpdated;
   }
-  corrected_ = interval_time_ >= params_.correction_interval;
-  if (corrected_) correct(rest);
+  if (interval_time_ >= params_.correction_interval) correct(rest);
   // A NaN anywhere reaches these within a correction (cheaper than testing every entry).
   if (!std::isfinite(q_.w() + q_.x() + q_.y() + q_.z() + bias_.sum() + velocity_.sum() +
                      p_.vv.trace() + p_.ee.trace() + p_.bb.trace())) {

@@ -117,7 +117,8 @@ class AttitudeFilter {
   const Eigen::Matrix3d& bias_covariance() const { return p_.bb; }
   /// The whole 7×7 error covariance, order [δv, ε, δb].
   Eigen::Matrix<double, 7, 7> covariance() const { return p_.full(); }
-  /// Whether the last update() ended a correction interval (P propagated, v̂ = 0 applied).
+  /// Whether the last update() applied the pseudo-measurement v̂ = 0 (it ended a correction
+  /// interval that held an accelerometer sample); false on every other sample.
   bool corrected() const { return corrected_; }
   /// The last pseudo-velocity innovation, its covariance S and NIS (valid when corrected()).
   const Eigen::Vector2d& innovation() const { return innovation_; }
@@ -138,6 +139,8 @@ class AttitudeFilter {
   void integrate(const Eigen::Vector3d& gyro, double dt, int steps);
   /// Ends a correction interval: P ← F P Fᵀ + Q over it, then the updates of eqs. (3), (4).
   void correct(bool rest);
+  Eigen::Vector3d delay_compensated(const Eigen::Vector3d& accel,
+                                    const Eigen::Vector3d& gyro) const;
   void correct_velocity(double noise);
   void correct_bias_at_rest(double noise);
   /// v̂ −= δv̂, q̂ ← exp(−ε̂) ⊗ q̂, b̂ −= δb̂ (the reset of eq. 4).

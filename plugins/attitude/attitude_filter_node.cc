@@ -80,7 +80,7 @@ void AttitudeFilterNode::step(const Tick& tick) {
       break;
   }
   rest_samples_ += filter_.at_rest() ? 1 : 0;
-  publish(t, use == SampleUse::kUpdated);
+  publish(t, filter_.corrected());  // innovation, S, NIS exist on a correction only
 }
 
 void AttitudeFilterNode::publish(double t, bool updated) {
