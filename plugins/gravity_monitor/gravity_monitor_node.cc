@@ -27,14 +27,14 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
       p.number("debounce_s", c.debounce_s, "N_on: raw accepts must cover this long before QRI = 1",
                Check::nonnegative(), "s");
   c.forget_min_off_s =
-      p.number("forget_min_off_s", 0.0,
+      p.number("forget_min_off_s", c.forget_min_off_s,
                "γ_f fires only after a QRI = 0 run at least this long (0 = seed, ALGORITHM §13.5)",
                Check::nonnegative(), "s");
-  c.gyro_gate = p.number("gyro_gate", 1.5,
+  c.gyro_gate = p.number("gyro_gate", c.gyro_gate,
                          "QRI needs ‖ω‖ below this when the gyro is connected (0 = off; ALGORITHM "
                          "§5.3, §13.3)",
                          Check::nonnegative(), "rad/s");
-  c.vector_test = p.boolean("vector_test", false,
+  c.vector_test = p.boolean("vector_test", c.vector_test,
                             "also require the vector Mahalanobis test (needs the gyro, §5.3)");
   c.vector_threshold = p.number("vector_threshold", c.vector_threshold,
                                 "χ²₃ gate of the vector test", Check::positive());
@@ -51,6 +51,21 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
                            Check::nonnegative(), "s");
   c.sigma_reacquire = p.number("sigma_reacquire", c.sigma_reacquire, "re-acquisition σ_re",
                                Check::nonnegative(), "m/s²");
+  // Rest (ALGORITHM §13.6): needs the gyro; rest_s = 0 turns it off (the seed's §5.3).
+  c.rest.min_duration =
+      p.number("rest_s", c.rest.min_duration,
+               "stillness this long (gyro and accelerometer within rest_gyro, rest_accel of their "
+               "low-passed values) is quasi-static whatever the tests say, and re-seeds ĝ when "
+               "the norm test disagrees (0 = off)",
+               Check::nonnegative(), "s");
+  c.rest_reseed = c.rest.min_duration > 0.0;
+  c.rest.gyro_threshold = p.number("rest_gyro", c.rest.gyro_threshold,
+                                   "rest: gyro deviation bound (and bound of the low-passed gyro)",
+                                   Check::positive(), "rad/s");
+  c.rest.gyro_max = c.rest.gyro_threshold;
+  c.rest.accel_threshold =
+      p.number("rest_accel", c.rest.accel_threshold, "rest: accelerometer deviation bound",
+               Check::positive(), "m/s²");
   const std::string noise = p.optional_path(
       "noise", "fusegraph-imu-noise file: sets sigma_accel and sigma_gyro (sigma_per_sample)");
   if (!noise.empty() && !p.describing()) {
@@ -66,6 +81,10 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
       "init_from_rest_s", 0.0,
       "estimate ĝ, sigma_accel (and sigma_gyro) from this much start-up rest (0 = off, §13.1)",
       Check::nonnegative(), "s");
+  init_wait_s_ = p.number("init_wait_s", 10.0,
+                          "init_from_rest_s: a start-up window that is not rest (motion) is "
+                          "skipped; without a rest by this time the configured values stay",
+                          Check::positive(), "s");
   max_gap_s_ = p.number("max_gap_s", 0.5,
                         "a longer gap between stamps re-acquires: QRI must be earned again and "
                         "the vector test re-seeds its direction",
@@ -89,6 +108,9 @@ void GravityMonitorNode::start() {
   rest_.clear();
   rest_gyro_.clear();
   rest_start_ = 0.0;
+  init_start_ = 0.0;
+  rest_windows_rejected_ = 0;
+  rest_not_found_ = false;
   initializing_ = init_rest_s_ > 0.0;
   samples_ = qri_samples_ = gamma_f_zero_ = missing_ = 0;
 }
@@ -110,15 +132,27 @@ void GravityMonitorNode::step(const Tick& tick) {
   if (!accel.allFinite()) ++missing_;
   const double median = clock_.median_dt();
   if (initializing_) {  // start-up rest (§13.1): QRI = 0 until the statistics are in
+    if (s == SampleClock::Step::kFirst) init_start_ = clock_.stamp();
     if (rest_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
     rest_.add(accel);
     if (have_gyro) rest_gyro_.add(gyro);
     // The rest covers init_from_rest_s once its samples (one median dt each) do, to half a
     // sample: lround(init_from_rest_s / T̄) samples of a regular log.
     if (median > 0.0 && clock_.stamp() - rest_start_ + median >= init_rest_s_ - 0.5 * median) {
-      monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()),
-                                   std::sqrt(rest_gyro_.variance().mean()));
-      initializing_ = false;
+      // Only a window that looks like rest sets the statistics (issue 13 item 7); motion starts
+      // a new window, and after init_wait_s without rest the configured values stay.
+      if (looks_like_rest(rest_, have_gyro ? &rest_gyro_ : nullptr)) {
+        monitor_.set_rest_statistics(rest_.mean().norm(), std::sqrt(rest_.variance().mean()),
+                                     std::sqrt(rest_gyro_.variance().mean()));
+        initializing_ = false;
+      } else if (clock_.stamp() - init_start_ + median >= init_wait_s_ - 0.5 * median) {
+        rest_not_found_ = true;
+        initializing_ = false;
+      } else {
+        ++rest_windows_rejected_;
+        rest_.clear();
+        rest_gyro_.clear();
+      }
     }
     qri_out_.set(0.0, t);
     gamma_f_out_.set(1.0, t);
@@ -151,6 +185,13 @@ void GravityMonitorNode::report(Report& r) const {
   if (missing_ > 0) r.count("accel missing or non-finite", missing_, "treated as not quasi-static");
   if (monitor_.reacquisitions() > 0) r.count("re-acquisitions", monitor_.reacquisitions());
   if (monitor_.lockouts() > 0) r.count("vector-test lock-outs", monitor_.lockouts());
+  if (rest_windows_rejected_ > 0) {
+    r.count("start-up windows that were not rest", rest_windows_rejected_,
+            rest_not_found_ ? "no rest found: the configured ĝ and noise kept" : "skipped");
+  }
+  if (monitor_.rest_reseeds() > 0) {
+    r.count("rest re-seeds of ĝ", monitor_.rest_reseeds(), "the norm test rejected a rest");
+  }
 }
 
 }  // namespace fusegraph::hybrid

@@ -18,6 +18,7 @@ constexpr double kPresizedRate = 1000.0;  // Hz
 }  // namespace
 
 void HybridOrientationEstimator::configure(const HybridConfig& config) {
+  configured_ = config;
   config_ = config;
   clock_.configure(config_.max_gap_s, config_.gap_ratio);  // throws on bad bounds
   angle_.configure(config_.angle);
@@ -41,6 +42,7 @@ void HybridOrientationEstimator::update_median_dependent() {
 }
 
 void HybridOrientationEstimator::reset() {
+  config_ = configured_;  // what a rest measured is state: forget it (issue 11)
   angle_.configure(config_.angle);
   drift_.configure(config_.drift);
   e_ring_.clear();
@@ -67,6 +69,10 @@ void HybridOrientationEstimator::reset() {
   out_ = HybridOutput{};
   missing_gyro_ = 0;
   missing_accel_ = 0;
+  state_resets_ = 0;
+  rest_windows_rejected_ = 0;
+  rest_not_found_ = false;
+  init_start_ = 0.0;
   window_mismatch_ = 0;
   publish();
   out_.initializing = initializing_;
@@ -106,6 +112,24 @@ void HybridOrientationEstimator::finish_rest_initialisation() {
   const Eigen::Vector3d bias =
       config_.mode == HybridMode::kHybrid ? rest_gyro_.mean() : Eigen::Vector3d::Zero();
   initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0), bias);
+}
+
+bool HybridOrientationEstimator::state_finite() const {
+  return angle_.quaternion().coeffs().allFinite() && angle_.covariance().allFinite() &&
+         drift_.state().allFinite() && drift_.covariance().allFinite();
+}
+
+// The state went non-finite (inputs inside the range cannot do that, but a range set to infinity
+// can): back to the configured start, the tilt re-acquired from the next quasi-static sample as
+// after a long gap. Counted; the outputs stay finite throughout.
+void HybridOrientationEstimator::recover() {
+  angle_.configure(config_.angle);
+  drift_.configure(config_.drift);
+  e_ring_.clear();
+  tilt_ring_.clear();
+  stamp_ring_.clear();
+  reacquire_ = true;
+  ++state_resets_;
 }
 
 void HybridOrientationEstimator::publish() {
@@ -155,8 +179,10 @@ Eigen::Matrix2d HybridOrientationEstimator::drift_measurement_covariance(
 }
 
 const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
-  if (!in.gyro.allFinite()) {  // cannot propagate: hold the state, count; the next sample's dt
-    ++missing_gyro_;           // spans this one
+  // A missing, non-finite or out-of-range gyro sample cannot be propagated: hold the state and
+  // count it; the next sample's dt spans this one.
+  if (!in.gyro.allFinite() || in.gyro.cwiseAbs().maxCoeff() > config_.gyro_max) {
+    ++missing_gyro_;
     return out_;
   }
   const SampleClock::Step tick = clock_.tick(in.stamp);
@@ -167,9 +193,11 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
   const bool long_gap = tick == SampleClock::Step::kLongGap;
   const double elapsed_dt = clock_.dt();          // 0 for the first stamp
   const double dt = long_gap ? 0.0 : elapsed_dt;  // integrated by F3 and φ_g
-  const bool accel_ok = in.accel.allFinite() && in.accel.squaredNorm() > 0.0;
+  const bool accel_ok = in.accel.allFinite() && in.accel.squaredNorm() > 0.0 &&
+                        in.accel.cwiseAbs().maxCoeff() <= config_.accel_max;
   if (!accel_ok) ++missing_accel_;
   if (initializing_) {
+    if (tick == SampleClock::Step::kFirst) init_start_ = clock_.stamp();
     if (rest_accel_.count() == 0 && rest_gyro_.count() == 0) rest_start_ = clock_.stamp();
     if (accel_ok) rest_accel_.add(in.accel);
     rest_gyro_.add(in.gyro);
@@ -183,7 +211,19 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     // samples on a regular log).
     const double covered = clock_.stamp() - rest_start_ + median_dt_;
     if (median_dt_ > 0.0 && covered >= config_.init_rest_s - 0.5 * median_dt_) {
-      finish_rest_initialisation();
+      if (looks_like_rest(rest_accel_, &rest_gyro_)) {
+        finish_rest_initialisation();
+      } else if (clock_.stamp() - init_start_ + median_dt_ >=
+                 config_.init_wait_s - 0.5 * median_dt_) {  // covered, as the window
+        // No rest in sight: the configured noise levels, zero bias, the window's tilt.
+        rest_not_found_ = true;
+        const Eigen::Vector2d tilt = rot::tilt_from_specific_force<double>(rest_accel_.mean());
+        initialize(Eigen::Vector3d(tilt(0), tilt(1), 0.0), Eigen::Vector3d::Zero());
+      } else {  // motion: this window is not rest; look again from the next sample
+        ++rest_windows_rejected_;
+        rest_accel_.clear();
+        rest_gyro_.clear();
+      }
     }
     out_.initializing = initializing_;
     out_.dt = dt;
@@ -304,6 +344,11 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
     angle_.skip();
   }
   out_.gamma_theta = gamma_theta;
+  if (!state_finite()) {
+    recover();
+    omega_corr.setZero();
+    p_d = drift_.euler_rate_covariance(e12);
+  }
   publish();
   out_.drift = drift_.euler_rate_drift(e12);
   out_.gyro_bias = omega_corr;

@@ -3,8 +3,12 @@
 // initialisation from rest.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "fusegraph/math/rotation.hpp"
 #include "fusegraph/math/sample_clock.hpp"
@@ -26,7 +30,7 @@ struct RunResult {
 };
 
 GravityMonitorConfig monitor_for(const GaitScenario& s) {
-  GravityMonitorConfig c;
+  GravityMonitorConfig c = GravityMonitorConfig::seed();
   c.gravity = s.gravity;
   c.sigma_norm = s.sigma_accel;
   c.debounce_s = 0.05;
@@ -202,6 +206,7 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
     EXPECT_EQ(est.step(in).initializing, k < rest_samples - 1) << k;
   }
   EXPECT_FALSE(est.output().initializing);
+  EXPECT_EQ(est.rest_windows_rejected(), 0) << "the start-up rest is rest";
   const auto& ac = est.angle_filter().config();
   for (int i = 0; i < 3; ++i) {
     // Sample std of 800 samples: relative SE ≈ 1/sqrt(2·800) = 2.5 %; allow 4 SE.
@@ -219,6 +224,117 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
   const RunResult r = run(data, s, hc);
   std::printf("init_from_rest: inclination RMSE %.3f°\n", r.rmse_deg);
   EXPECT_LT(r.rmse_deg, 1.0);
+}
+
+// Issue 13 item 7: a log that starts in motion (a walk from the first sample) must not be learnt
+// as rest. Every start-up window is rejected (the gait's rates and accelerations are far above the
+// rest bounds), and after init_wait_s the filters start from the configured noise with zero bias,
+// where learning the walk as rest made the bias the walk's mean rate.
+TEST(HybridScenario, AStartInMotionIsNotLearntAsRest) {
+  GaitScenario s;
+  s.duration = 20.0;
+  s.rest_start = 0.0;
+  const auto data = generate_gait(s);
+  HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
+  hc.init_rest_s = 1.0;
+  hc.init_wait_s = 5.0;
+  HybridOrientationEstimator est(hc);
+  double started = -1.0;
+  for (const auto& d : data) {
+    HybridInput in;
+    in.stamp = d.t;
+    in.gyro = d.gyro;
+    in.accel = d.accel;
+    in.qri = true;
+    if (!est.step(in).initializing && started < 0.0) started = d.t;
+  }
+  EXPECT_TRUE(est.rest_not_found());
+  // Windows of 1 s ending at 1, 2, 3, 4 s rejected; the one ending at 5 s gives up.
+  EXPECT_EQ(est.rest_windows_rejected(), 4);
+  EXPECT_NEAR(started, 5.0, 2.0 / s.rate);
+  EXPECT_EQ(est.effective_config().angle.sigma_accel, hc.angle.sigma_accel);
+}
+
+// Issue 13 item 5: one gyro sample of 1e154 rad/s emptied 4 000 of 6 000 rows. With the default
+// sensor range it is skipped and counted. With the range lifted, a sample of 1e300 rad/s (whose
+// norm overflows) turns the state non-finite, and the guard re-initialises it. Either way every
+// output stays finite and the tilt is under 1° from 5 s after the spike on (re-acquired at the
+// next quasi-static sample).
+TEST(HybridScenario, AnAbsurdGyroSampleIsRejectedOrRecoveredFrom) {
+  GaitScenario s;
+  s.duration = 30.0;
+  const auto data = generate_gait(s);
+  const std::size_t spike = data.size() / 2;
+  const std::pair<double, double> cases[] = {{35.0, 1e154},
+                                             {std::numeric_limits<double>::infinity(), 1e300}};
+  for (const auto& [range, value] : cases) {
+    HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
+    hc.gyro_max = range;
+    GravityMonitor f1(monitor_for(s));
+    SampleClock clock;
+    HybridOrientationEstimator est(hc);
+    est.initialize(data[0].euler, Eigen::Vector3d::Zero());
+    double worst_after = 0.0;
+    for (std::size_t k = 0; k < data.size(); ++k) {
+      HybridInput in;
+      in.stamp = data[k].t;
+      in.gyro = data[k].gyro;
+      in.accel = data[k].accel;
+      if (k == spike) in.gyro(0) = value;
+      clock.tick(data[k].t);
+      const auto& m = f1.step(in.accel, &in.gyro, clock.dt(), clock.median_dt());
+      in.qri = m.qri;
+      in.gamma_f = m.gamma_f;
+      const auto& o = est.step(in);
+      ASSERT_TRUE(o.euler.allFinite() && o.quaternion.allFinite() && o.p_theta.allFinite() &&
+                  o.drift.allFinite() && o.p_drift.allFinite() && o.gyro_bias.allFinite())
+          << "range " << range << ", k = " << k;
+      if (data[k].t > data[spike].t + 5.0) {
+        const Eigen::Quaterniond q(o.quaternion(0), o.quaternion(1), o.quaternion(2),
+                                   o.quaternion(3));
+        worst_after = std::max(worst_after, test::inclination_error_deg(q, data[k].q));
+      }
+    }
+    EXPECT_EQ(est.missing_gyro(), std::isfinite(range) ? 1 : 0) << range;
+    EXPECT_EQ(est.state_resets(), std::isfinite(range) ? 0 : 1) << range;
+    EXPECT_LT(worst_after, 1.0) << "range " << range;
+  }
+}
+
+// What a start-up rest measures is state (issue 11): reset() goes back to the configured noise
+// levels, and the same log then gives the same estimates again, sample for sample.
+TEST(HybridScenario, ResetForgetsWhatTheRestMeasured) {
+  GaitScenario s;
+  s.duration = 8.0;
+  s.rest_start = 5.0;
+  s.sigma_accel = 0.05;
+  const auto data = generate_gait(s);
+  HybridConfig hc = hybrid_for(s, HybridMode::kHybrid);
+  hc.angle.sigma_accel = Eigen::Matrix3d::Identity() * 0.0147 * 0.0147;
+  hc.init_rest_s = 2.0;
+  HybridOrientationEstimator est(hc);
+  auto pass = [&] {
+    std::vector<Eigen::Vector4d> q;
+    for (const auto& d : data) {
+      HybridInput in;
+      in.stamp = d.t;
+      in.gyro = d.gyro;
+      in.accel = d.accel;
+      in.qri = true;
+      q.push_back(est.step(in).quaternion);
+    }
+    return q;
+  };
+  const auto first = pass();
+  const double learned = est.angle_filter().config().sigma_accel(0, 0);
+  EXPECT_NEAR(std::sqrt(learned), s.sigma_accel, 0.1 * s.sigma_accel) << "the rest was measured";
+  EXPECT_EQ(est.config().angle.sigma_accel, hc.angle.sigma_accel) << "config() is as configured";
+  est.reset();
+  EXPECT_EQ(est.angle_filter().config().sigma_accel, hc.angle.sigma_accel);
+  EXPECT_EQ(est.effective_config().drift.p0, hc.drift.p0);
+  const auto second = pass();
+  ASSERT_EQ(first.size(), second.size());
+  for (std::size_t k = 0; k < first.size(); ++k) ASSERT_EQ(first[k], second[k]) << k;
 }
 
 }  // namespace
