@@ -6,6 +6,9 @@ fusegraph_add_test(kalman_test SOURCES kalman_test.cc)
 fusegraph_add_test(linear_system_test SOURCES linear_system_test.cc)
 fusegraph_add_test(fast_math_test SOURCES fast_math_test.cc)
 fusegraph_add_test(foaw_test SOURCES foaw_test.cc)
+# Rest detection (shared by the attitude estimator and the gravity monitor) against a plain
+# implementation and the exact min_duration.
+fusegraph_add_test(rest_detector_test SOURCES rest_detector_test.cc)
 if(TARGET fusegraph::math_autodiff)
   fusegraph_add_test(extended_kalman_filter_test SOURCES extended_kalman_filter_test.cc
     LIBRARIES fusegraph::math_autodiff)

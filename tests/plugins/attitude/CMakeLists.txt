@@ -2,8 +2,7 @@
 # (issue 10 "Tests"). attitude_reference.hpp is a second, plain implementation of the filter;
 # attitude_sim.hpp simulated walks with truth; attitude_graph.hpp the nodes through a graph.
 fusegraph_add_test(attitude_components_test
-  SOURCES attitude_error_covariance_test.cc attitude_lowpass_test.cc
-    attitude_rest_detector_test.cc attitude_acquisition_test.cc
+  SOURCES attitude_error_covariance_test.cc attitude_lowpass_test.cc attitude_acquisition_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
 fusegraph_add_test(attitude_reference_test
   SOURCES attitude_filter_reference_test.cc attitude_smoother_reference_test.cc

@@ -7,9 +7,11 @@
 // the estimated "up" in the sensor frame is q(t_k)⁻¹ (S_k + g t_k ẑ)/‖·‖: the inclination error
 // is atan(‖S_k‖ / (g t_k)) exactly, at every sample. (The first sample weighs 1e-9 s, "until
 // others arrive": S_k and t_k include it.) dt = 1/128 s keeps every sum of dt exact.
-// Also the two ways the acquisition ends: at rest (early, at rest_min_s) and after acquire_s in
-// motion, each at the loop's steady state (the Riccati fixed point, attitude_reference.hpp),
-// with the body's velocity unknown (velocity_sigma_acquired) only in motion.
+// The accelerometer here has no lag: accel_delay_s is 0 (the acquisition compensates it as the
+// loop does; attitude_rotation_bias_test.cc tests that). Also the two ways the acquisition ends: at
+// rest (early, at rest_min_s) and after acquire_s in motion, each at the loop's steady state (the
+// Riccati fixed point, attitude_reference.hpp), with the body's velocity unknown
+// (velocity_sigma_acquired) only in motion.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -59,6 +61,13 @@ Mat7 expected_start(const AttitudeFilterParams& p, bool at_rest) {
   }
   e.bottomRightCorner<3, 3>() = p.bias_sigma_init * p.bias_sigma_init * Eigen::Matrix3d::Identity();
   return e;
+}
+
+// The defaults with an accelerometer that does not lag the gyro.
+AttitudeFilterParams undelayed() {
+  AttitudeFilterParams p;
+  p.accel_delay = 0.0;
+  return p;
 }
 
 struct AcquisitionRun {
@@ -112,7 +121,7 @@ TEST(AttitudeAcquisition, InMotionTheTiltIsThatOfTheMeanForceInTheGyroFrame) {
     for (int i = 1; i * kDt <= t + 1e-12; ++i) s += a_w(i * kDt) * kDt;
     return Eigen::Vector3d(s.x(), s.y(), g * (t + kFirstWeight));
   };
-  const AttitudeFilterParams p;
+  const AttitudeFilterParams p = undelayed();
   const AcquisitionRun r = acquire(
       p, a_w, [](double) { return false; }, sum);
   std::printf(
@@ -144,7 +153,7 @@ TEST(AttitudeAcquisition, QuasiStaticSamplesArePreferred) {
   auto preferred = [&](double t, double g) {
     return t >= 2.0 + 63.0 * kDt - 1e-12 ? Eigen::Vector3d(0.0, 0.0, g) : all(t, g);
   };
-  const AttitudeFilterParams p;
+  const AttitudeFilterParams p = undelayed();
   const AcquisitionRun with = acquire(
       p, a_w, [](double t) { return t > 1.5; }, preferred);
   const AcquisitionRun without = acquire(

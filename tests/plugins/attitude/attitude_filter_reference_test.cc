@@ -55,17 +55,13 @@ TEST_P(AttitudeFilterReference, AgreesWithTheLongWayToRounding) {
     ASSERT_EQ(static_cast<int>(use), static_cast<int>(ref_use)) << "k=" << k << " t=" << s.t;
     ASSERT_EQ(filter.initialized(), reference.initialized());
     ASSERT_EQ(filter.at_rest(), reference.at_rest()) << "t=" << s.t;
-    // corrected() where the filter loop ran (after a rejected or an acquisition sample the
-    // plugin keeps the previous value: CorrectedIsFalseWhenAnUpdateEndsNoInterval below).
-    if (reference.loop_ran()) {
-      ASSERT_EQ(filter.corrected(), reference.corrected()) << "t=" << s.t;
-    }
+    ASSERT_EQ(filter.corrected(), reference.corrected()) << "t=" << s.t;
     updated += use == SampleUse::kUpdated;
     propagated += use == SampleUse::kPropagated;
     reacquired += use == SampleUse::kReacquired;
     rejected += use == SampleUse::kRejected;
     rest += filter.at_rest();
-    corrected += reference.loop_ran() && filter.corrected();
+    corrected += filter.corrected();
     loop += reference.loop_ran();
     interpolated += nominal > 0.0 && dt > 1.5 * nominal && dt <= p.max_gap;
     if (!filter.initialized()) continue;
@@ -112,7 +108,9 @@ TEST_P(AttitudeFilterReference, AgreesWithTheLongWayToRounding) {
   EXPECT_GT(updated, 3000);
   EXPECT_GT(propagated, 20);
   EXPECT_GT(interpolated, 100);
-  EXPECT_EQ(corrected, reference.corrections);
+  EXPECT_EQ(corrected, reference.velocity_corrections);
+  EXPECT_GT(corrected, 0.9 * reference.corrections);  // all but those of intervals without a
+                                                      // usable accelerometer sample
   if (p.correction_interval == 0.0) {
     EXPECT_EQ(reference.multi_sample_corrections, 0);
     EXPECT_EQ(reference.corrections, loop);  // every sample of the loop
@@ -159,40 +157,39 @@ TEST_P(AttitudeFilterReference, AgreesWithTheLongWayToRounding) {
 INSTANTIATE_TEST_SUITE_P(Attitude, AttitudeFilterReference, ::testing::ValuesIn(reference_cases()),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// "Whether the last update() ended a correction interval" (attitude_filter.hpp): false after an
-// update that ended none, among them a rejected sample and every step of an acquisition, where
-// no P is propagated and no v̂ = 0 applied. With a correction every sample, each of those comes
-// after a sample that corrected.
-// DISABLED: the plugin assigns corrected_ only on the loop path of update() (attitude_filter.cc,
-// `corrected_ = interval_time_ >= ...`), so it keeps the previous `true` through rejected
-// samples and acquisitions: 606 of the 3604 samples of this log (759 outside the loop;
-// measured), the first the rejected sample after the 0.5 s hole at 23.509 s. Fix:
-// `corrected_ = false;` at the top of AttitudeFilter::update().
-TEST(AttitudeFilterContract, DISABLED_CorrectedIsFalseWhenAnUpdateEndsNoInterval) {
+// corrected(): "whether the last update() applied the pseudo-measurement v̂ = 0 (it ended a
+// correction interval that held an accelerometer sample); false on every other sample"
+// (attitude_filter.hpp). With a correction every sample, that is a sample of the filter loop with
+// a usable accelerometer sample: not a rejected sample, not a step of an acquisition (which also
+// returns kUpdated), not a sample without accelerometer. (It kept a stale true through the
+// acquisitions and rejected samples until befa03c: 606 of these 3604 samples.)
+TEST(AttitudeFilterContract, CorrectedIsTrueExactlyWhenVZeroWasApplied) {
   AttitudeFilterParams p;
   p.correction_interval = 0.0;
   const std::vector<ImuSample> data = reference_log(11);
   AttitudeFilter filter(p);
-  ReferenceFilter reference(p);
+  ReferenceFilter reference(p);  // only for which samples ran the loop
   SampleClock clock(p.max_gap);
-  int stale = 0, outside_loop = 0;
-  double first = -1.0;
+  int wrong = 0, outside_loop = 0, updated_outside = 0, corrected = 0;
   for (const ImuSample& s : data) {
     ASSERT_TRUE(SampleClock::accepted(clock.tick(s.t)));
     const Eigen::Vector3d* a = s.has_accel ? &s.accel : nullptr;
-    filter.update(s.gyro, a, clock.dt(), s.quasi_static, clock.median_dt());
+    const SampleUse use = filter.update(s.gyro, a, clock.dt(), s.quasi_static, clock.median_dt());
     reference.update(s.gyro, a, clock.dt(), s.quasi_static, clock.median_dt());
+    const bool expected = reference.loop_ran() && use == SampleUse::kUpdated;
+    wrong += filter.corrected() != expected;
     outside_loop += !reference.loop_ran();
-    if (filter.corrected() != reference.corrected()) {
-      if (stale++ == 0) first = s.t;
-    }
+    updated_outside += !reference.loop_ran() && use == SampleUse::kUpdated;
+    corrected += filter.corrected();
   }
   std::printf(
-      "corrected() differs from the contract at %d of %zu samples (%d outside the loop), "
-      "the first at t = %.3f s\n",
-      stale, data.size(), outside_loop, first);
-  EXPECT_GT(outside_loop, 300);  // the acquisitions (≈ 1.5 + 3 + 3 s) and the rejected sample
-  EXPECT_EQ(stale, 0);
+      "corrected() on %d of %zu samples, against the contract on %d; %d samples outside "
+      "the loop, %d of them kUpdated (acquisition)\n",
+      corrected, data.size(), wrong, outside_loop, updated_outside);
+  EXPECT_GT(outside_loop, 300);     // the acquisitions (≈ 1.5 + 3 + 3 s) and the rejected samples
+  EXPECT_GT(updated_outside, 300);  // the acquisitions' samples
+  EXPECT_GT(corrected, 2500);
+  EXPECT_EQ(wrong, 0);
 }
 
 }  // namespace

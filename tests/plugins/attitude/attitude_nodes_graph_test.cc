@@ -98,7 +98,7 @@ TEST_F(AttitudeNodes, FilterNodeWritesWhatTheFilterComputesOnEveryPort) {
 }
 
 // Runs the filter node with its innovation, S and NIS written; for each row, whether the driven
-// filter ended a correction interval there with an accelerometer sample, or used no sample.
+// filter applied v̂ = 0 there (corrected()), or used no sample.
 struct InnovationRows {
   CsvTable out;
   int cn = -1, ci = -1, cs = -1;
@@ -121,8 +121,7 @@ InnovationRows innovation_rows(const test_support::TempDir& tmp) {
   for (const ImuSample& sample : data) {
     const bool fed = r.driver.feed(sample);
     const attitude::SampleUse use = r.driver.last_use;
-    r.correction.push_back(fed && use == attitude::SampleUse::kUpdated &&
-                           r.driver.filter.corrected());
+    r.correction.push_back(fed && r.driver.filter.corrected());
     r.unused.push_back(!fed || use == attitude::SampleUse::kRejected);
     r.nis.push_back(r.driver.filter.nis());
     r.innovation.push_back(r.driver.filter.innovation());
@@ -165,16 +164,12 @@ TEST_F(AttitudeNodes, FilterNodeInnovationIsTheLastCorrections) {
   EXPECT_EQ(worst, 0.0);  // shortest exact text both ways
 }
 
-// DISABLED: the innovation, S and NIS exist once per correction interval (20 ms: every second or
-// third sample at 100 Hz), "valid when corrected()" (attitude_filter.hpp), not on the rows in
-// between nor during an acquisition: a NIS average over the output would count each correction
-// two or three times and every acquisition sample with the last value (0 at the start).
-// attitude_filter_node.cc step() publishes them for every sample the filter returned kUpdated
-// for (`publish(t, use == SampleUse::kUpdated)`), acquisition samples included. Measured: valid
-// on 2474 of the 2500 rows against 932 corrections, 1542 rows wrong. Fix: publish them when
-// `filter_.corrected()` and the interval had an accelerometer sample (with corrected() cleared
-// at the top of update(), DISABLED_CorrectedIsFalseWhenAnUpdateEndsNoInterval).
-TEST_F(AttitudeNodes, DISABLED_FilterNodeInnovationIsValidOnlyAtTheCorrections) {
+// The innovation, S and NIS exist once per correction interval (20 ms: every second or third
+// sample at 100 Hz), "valid when corrected()" (attitude_filter.hpp), not on the rows in between
+// nor during an acquisition: a NIS average over the output would count each correction two or
+// three times and every acquisition sample with the last value (0 at the start). (Until befa03c
+// the node published them on every row with an accelerometer sample: 1542 of these 2500 rows.)
+TEST_F(AttitudeNodes, FilterNodeInnovationIsValidOnlyAtTheCorrections) {
   const InnovationRows r = innovation_rows(tmp_);
   ASSERT_EQ(r.out.rows.size(), r.correction.size());
   int valid = 0, mismatched = 0;

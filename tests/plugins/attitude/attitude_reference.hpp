@@ -17,10 +17,11 @@
 //     rot the axis-angle rotation (axis f × ẑ, angle atan2(|f × ẑ|, f·ẑ)) instead of
 //     FromTwoVectors of a running correction;
 //   - the accelerometer delay as the dense matrix (I − d·[ω − b̂]×) applied to a (the first-order
-//     rotation of the README's eq. (1));
+//     rotation of the README's eq. (1)), in the loop and in the acquisition alike;
 //   - every quaternion exponential through Eigen::AngleAxisd;
 //   - the same caps, clips, gates and reset rules as documented in the header.
-// It reuses RestDetector, which attitude_rest_detector_test.cc checks on its own.
+// It reuses RestDetector (fusegraph/math/rest_detector.hpp), which tests/math/rest_detector_test.cc
+// checks on its own.
 #pragma once
 
 #include <Eigen/Dense>
@@ -30,7 +31,7 @@
 #include <vector>
 
 #include "attitude_filter.hpp"
-#include "rest_detector.hpp"
+#include "fusegraph/math/rest_detector.hpp"
 
 namespace fusegraph::attitude_test {
 
@@ -128,7 +129,7 @@ class ReferenceFilter {
   attitude::SampleUse update(const Eigen::Vector3d& gyro, const Eigen::Vector3d* accel_in,
                              double dt, bool evidence, double nominal_dt) {
     using attitude::SampleUse;
-    corrected_ = false;  // "whether the last update() ended a correction interval"
+    corrected_ = false;  // "whether the last update() applied the pseudo-measurement v̂ = 0"
     loop_ran_ = false;
     if (!in_range(gyro, p_.gyro_max)) return SampleUse::kRejected;
     if (initialized_ && !(dt > 0.0 && std::isfinite(dt))) return SampleUse::kRejected;
@@ -167,7 +168,7 @@ class ReferenceFilter {
       if (accel == nullptr) return SampleUse::kPropagated;
       const bool quasi = evidence || quasi_static(gyro, *accel);
       still_time_ = quasi ? still_time_ + dt : 0.0;
-      accumulate(*accel, dt, still_time_ >= p_.quasi_static_min);
+      accumulate(undelayed(gyro, *accel), dt, still_time_ >= p_.quasi_static_min);
       if (time_all_ >= p_.acquire || at_rest) end_acquisition(at_rest);
       return SampleUse::kUpdated;
     }
@@ -183,8 +184,7 @@ class ReferenceFilter {
     SampleUse use = SampleUse::kPropagated;
     if (accel != nullptr) {
       // the force measured accel_delay earlier, rotated to this sample's instant (first order)
-      const Eigen::Vector3d a =
-          (Eigen::Matrix3d::Identity() - p_.accel_delay * skew(gyro - bias_)) * *accel;
+      const Eigen::Vector3d a = undelayed(gyro, *accel);
       const Eigen::Vector2d aw = (r * a).head<2>();
       if (steps == 1 || !have_last_accel_) {
         v_ += aw * dt;
@@ -201,8 +201,7 @@ class ReferenceFilter {
     }
     double interval = 0.0;
     for (const double h : interval_dt_) interval += h;
-    corrected_ = interval >= p_.correction_interval;
-    if (corrected_) correct(interval, rest);
+    if (interval >= p_.correction_interval) correct(interval, rest);
     if (!q_.coeffs().allFinite() || !P_.allFinite() || !bias_.allFinite() || !v_.allFinite()) {
       clear();
       return SampleUse::kRejected;
@@ -227,6 +226,7 @@ class ReferenceFilter {
   // Which paths ran (for the test to check its log exercises them).
   int acquisitions_at_rest = 0, acquisitions_in_motion = 0, acquisitions_still_mean = 0;
   int restarts_without_accel = 0, corrections = 0, multi_sample_corrections = 0;
+  int velocity_corrections = 0;  // corrections that applied v̂ = 0
   int capped_tilt_noise = 0;
 
  private:
@@ -235,6 +235,10 @@ class ReferenceFilter {
       if (!std::isfinite(v(i)) || std::abs(v(i)) > bound) return false;
     }
     return true;
+  }
+  // The force measured accel_delay earlier, rotated to this sample's instant (first order).
+  Eigen::Vector3d undelayed(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) const {
+    return (Eigen::Matrix3d::Identity() - p_.accel_delay * skew(gyro - bias_)) * accel;
   }
   bool quasi_static(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) const {
     return std::abs(accel.norm() - p_.gravity) < p_.quasi_static_accel &&
@@ -358,6 +362,8 @@ class ReferenceFilter {
       s_ = s;
       nis_ = y.dot(s.ldlt().solve(y));
       joseph<2>(hv, rv, y);
+      corrected_ = true;
+      ++velocity_corrections;
     }
     if (rest && p_.estimate_bias) {
       // (4) z = ω_lp − b̂ = −δb + n, R = r_b/T
@@ -389,7 +395,7 @@ class ReferenceFilter {
   }
 
   attitude::AttitudeFilterParams p_;
-  attitude::RestDetector rest_;
+  RestDetector rest_;
   double r_c_ = 0.0;
   Eigen::Matrix4d steady_ = Eigen::Matrix4d::Zero();
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();

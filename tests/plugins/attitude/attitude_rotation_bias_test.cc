@@ -26,11 +26,12 @@ using attitude::AttitudeFilterParams;
 // accelerometer reads q(t − d)⁻¹ (g ẑ) (no dynamic acceleration, no noise) when it lags by d.
 // ±30 % jittered stamps at 100 Hz, fed as the node does.
 struct RotationRun {
-  double worst = 0.0;      // orientation error, the heading the first sample chose taken out, rad
-  double tilt0 = 0.0;      // tilt of the first estimate against the truth, rad
-  double late = 0.0;       // max inclination error over the last 5 s, rad
-  double acquired = -1.0;  // inclination error at the first sample after the acquisition, rad
-  double bias = 0.0;       // |b̂| at the end, rad/s
+  double worst = 0.0;        // orientation error, the heading the first sample chose taken out, rad
+  double tilt0 = 0.0;        // tilt of the first estimate against the truth, rad
+  double late = 0.0;         // max inclination error over the last 5 s, rad
+  double acquired = -1.0;    // inclination error at the first sample after the acquisition, rad
+  double after_first = 0.0;  // max inclination error from the second sample on, rad
+  double bias = 0.0;         // |b̂| at the end, rad/s
   Eigen::Vector3d world_rate = Eigen::Vector3d::Zero();  // ω in the world frame, q0·ω
   int samples = 0;
 };
@@ -64,6 +65,9 @@ RotationRun rotate(const Eigen::Vector3d& axis, double delay, const AttitudeFilt
           Eigen::AngleAxisd(rotation_vector(heading).z(), Eigen::Vector3d::UnitZ()));
     }
     r.worst = std::max(r.worst, angle_between(heading.conjugate() * d.filter.orientation(), q));
+    if (r.samples > 0) {
+      r.after_first = std::max(r.after_first, inclination_error(d.filter.orientation(), q));
+    }
     if (r.acquired < 0.0 && !d.filter.covariance().isZero(0.0)) {
       r.acquired = inclination_error(d.filter.orientation(), q);
     }
@@ -108,47 +112,44 @@ double lag_tilt(const Eigen::Vector3d& world_rate, double d) {
 
 TEST_P(AttitudeConstantRotation, CompensatesTheAccelerometerDelay) {
   // 40 s: the loop (ω_n = √2/τ, ζ = 1/√2, decay e^(−t/τ)) has forgotten its start by the last
-  // 5 s to e^(−35/4) = 2e-4 of it. The compensated filter runs without bias estimation: its
-  // acquisition is not compensated (DISABLED_TheAcquisitionCompensatesTheDelayToo below), and
-  // the bias learnt from that start decays over minutes, not seconds.
+  // 5 s to e^(−35/4) = 2e-4 of it.
   const double d = 0.002, duration = 40.0;
   AttitudeFilterParams off, on;
   off.accel_delay = 0.0;
   on.accel_delay = d;
-  on.estimate_bias = false;
   const RotationRun r_off = rotate(GetParam(), d, off, duration);
   const RotationRun r_on = rotate(GetParam(), d, on, duration);
   const double closed = lag_tilt(r_off.world_rate, d);
   std::printf(
       "ω axis [%.2f %.2f %.2f], accelerometer 2 ms late, inclination error over the last 5 s: "
-      "%.4e rad uncompensated (closed form %.4e), %.2e rad compensated\n",
-      GetParam()(0), GetParam()(1), GetParam()(2), r_off.late, closed, r_on.late);
-  // The closed form up to the loop's leftover transient (≤ 2e-4 of ~2e-3) and second order:
-  // measured to 4 digits.
+      "%.4e rad uncompensated (closed form %.4e), %.2e rad compensated (bias %.1e rad/s)\n",
+      GetParam()(0), GetParam()(1), GetParam()(2), r_off.late, closed, r_on.late, r_on.bias);
+  // The closed form up to the loop's leftover transient and second order: measured to 4 digits.
   EXPECT_NEAR(r_off.late, closed, 2e-6 + 0.01 * closed);
-  EXPECT_GT(closed, 5e-4);     // the case is not trivial: sin θ ≥ 0.25
-  EXPECT_LT(r_on.late, 1e-5);  // measured ≤ 9.4e-7
+  EXPECT_GT(closed, 5e-4);  // the case is not trivial: sin θ ≥ 0.25
+  EXPECT_LT(r_on.late, 1e-5);
 }
 
-// DISABLED: the acquisition takes the tilt from the raw accelerometer samples (attitude_filter.cc,
-// update(): accumulate(*accel, ...)), not from the force rotated back to the gyro's instant as
-// the loop and the smoother do (accel_delay_s: "the specific force is rotated with the attitude
-// of its own instant"). Its tilt is off by the uncompensated lag: measured 0.76e-3 to 1.98e-3
-// rad here, the closed form lag_tilt() to 4 digits; the filter then learns a spurious bias from
-// that start (6e-4 rad/s at 10 s) that decays over minutes: 1.3e-4 to 2.8e-4 rad of inclination
-// error left after 40 s, 1e-5 to 2.6e-5 after 160 s (7e-7 without bias estimation). Fix: pass
-// `*accel - ((gyro - bias_) * params_.accel_delay).cross(*accel)` to accumulate() in update()'s
-// acquisition branch (and to begin_acquisition()).
-TEST_P(AttitudeConstantRotation, DISABLED_TheAcquisitionCompensatesTheDelayToo) {
+// The acquisition compensates the delay as the loop does: its tilt is right from the start.
+// (Until befa03c it averaged the raw force: its tilt was off by lag_tilt() to 4 digits, and the
+// filter learnt a spurious bias from that start, 6e-4 rad/s at 10 s, that decayed over minutes.)
+TEST_P(AttitudeConstantRotation, TheAcquisitionCompensatesTheDelayToo) {
   const double d = 0.002;
   AttitudeFilterParams on;
   on.accel_delay = d;
   const RotationRun r = rotate(GetParam(), d, on, 10.0);
   std::printf(
-      "ω axis [%.2f %.2f %.2f]: inclination error after the acquisition %.3e rad (the "
-      "uncompensated lag %.3e)\n",
-      GetParam()(0), GetParam()(1), GetParam()(2), r.acquired, lag_tilt(r.world_rate, d));
+      "ω axis [%.2f %.2f %.2f]: inclination error at the first sample %.3e rad (the "
+      "uncompensated lag %.3e), from the second on at most %.2e, after the acquisition "
+      "%.2e; bias %.1e rad/s\n",
+      GetParam()(0), GetParam()(1), GetParam()(2), r.tilt0, lag_tilt(r.world_rate, d),
+      r.after_first, r.acquired, r.bias);
+  // Second order, (|ω| d)²/2 = 2e-6 rad. The first sample alone is its raw force (the rate over
+  // the interval before it is unknown): the lag tilt, until the next sample outweighs it.
+  EXPECT_NEAR(r.tilt0, lag_tilt(r.world_rate, d), 1e-6);
   EXPECT_LT(r.acquired, 1e-5);
+  EXPECT_LT(r.after_first, 1e-5);
+  EXPECT_LT(r.bias, 1e-10);  // nothing to learn: nothing learnt
 }
 
 INSTANTIATE_TEST_SUITE_P(Attitude, AttitudeConstantRotation,
