@@ -120,6 +120,9 @@ class AttitudeFilter {
   /// Whether the last update() applied the pseudo-measurement v̂ = 0 (it ended a correction
   /// interval that held an accelerometer sample); false on every other sample.
   bool corrected() const { return corrected_; }
+  /// Whether the first acquisition has ended: from then on the bias and its covariance are
+  /// estimates (during it P_bb is zero, which is no certainty).
+  bool acquired() const { return acquired_once_; }
   /// The last pseudo-velocity innovation, its covariance S and NIS (valid when corrected()).
   const Eigen::Vector2d& innovation() const { return innovation_; }
   const Eigen::Matrix2d& innovation_covariance() const { return s_; }

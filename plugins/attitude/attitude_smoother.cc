@@ -49,8 +49,8 @@ void AttitudeSmoother::smooth_bias() {
     for (Estimate& e : estimates_) e.gyro_bias = params_.initial_bias;
     return;
   }
-  // A filter without an attitude yet (no accelerometer sample so far) has learnt nothing: its
-  // bias covariance is zero then, which (S1) would read as certainty, so it is not fused.
+  // A filter before the end of its first acquisition has learnt nothing: its bias covariance is
+  // zero then, which (S1) would read as certainty, so it is not fused.
   std::vector<Eigen::Matrix3d> bias_cov(n);
   std::vector<char> forward_started(n);
   AttitudeFilter forward(params_);
@@ -60,7 +60,7 @@ void AttitudeSmoother::smooth_bias() {
     forward.update(s.gyro, s.has_accel ? &s.accel : nullptr, dt, s.quasi_static, median_dt_);
     estimates_[k].gyro_bias = forward.gyro_bias();
     bias_cov[k] = forward.bias_covariance();
-    forward_started[k] = forward.initialized();
+    forward_started[k] = forward.acquired();
   }
   // Backwards in time the rates change sign, and so does the bias the filter estimates.
   AttitudeFilterParams reversed = params_;
@@ -83,7 +83,7 @@ void AttitudeSmoother::smooth_bias() {
         backward.update(-w, j == 1 ? accel : nullptr, h, j == 1 && s.quasi_static);
       }
     }
-    if (!backward.initialized()) continue;
+    if (!backward.acquired()) continue;
     if (!forward_started[k]) {
       estimates_[k].gyro_bias = -backward.gyro_bias();
       continue;
