@@ -210,6 +210,8 @@ class ReferenceFilter {
   }
 
   bool initialized() const { return initialized_; }
+  /// Whether the first acquisition has ended (before, P_b is zero: nothing is learnt yet).
+  bool acquired() const { return acquired_once_; }
   bool corrected() const { return corrected_; }
   /// Whether the last update() ran eqs. (1)-(4) (not rejected, not a step of an acquisition).
   bool loop_ran() const { return loop_ran_; }

@@ -68,7 +68,8 @@ std::vector<ReferenceEstimate> reference_smooth(const std::vector<AttitudeSmooth
   const double median = dts[dts.size() / 2];
 
   // S1: a forward and a backward (rates negated) filter, fused by their covariances.
-  // A filter that has no attitude yet has learnt nothing: the other one's estimate stands alone.
+  // A filter before the end of its first acquisition has learnt nothing (its P_b is zero then,
+  // which is no certainty): the other one's estimate stands alone.
   std::vector<Eigen::Matrix3d> pf(n);
   std::vector<bool> forward_started(n);
   ReferenceFilter forward(p);
@@ -77,8 +78,8 @@ std::vector<ReferenceEstimate> reference_smooth(const std::vector<AttitudeSmooth
                    k == 0 ? 0.0 : s[k].t - s[k - 1].t, s[k].quasi_static, median);
     out[k].bias = forward.gyro_bias();
     pf[k] = forward.bias_covariance();
-    forward_started[k] = forward.initialized();
-    out[k].forward_acquiring = forward.initialized() && pf[k].isZero(0.0);
+    forward_started[k] = forward.acquired();
+    out[k].forward_acquiring = forward.initialized() && !forward.acquired();
   }
   AttitudeFilterParams reversed = p;
   reversed.initial_bias = -p.initial_bias;
@@ -96,21 +97,18 @@ std::vector<ReferenceEstimate> reference_smooth(const std::vector<AttitudeSmooth
         backward.update(-w, j == 1 ? a : nullptr, dt / steps, j == 1 && s[k].quasi_static, 0.0);
       }
     }
-    out[k].backward_acquiring = backward.initialized() && backward.bias_covariance().isZero(0.0);
+    out[k].backward_acquiring = backward.initialized() && !backward.acquired();
     if (!p.estimate_bias) {
       out[k].bias = p.initial_bias;
       continue;
     }
-    if (!backward.initialized()) continue;
+    if (!backward.acquired()) continue;
     if (!forward_started[k]) {
       out[k].bias = -backward.gyro_bias();
       continue;
     }
     // The covariance-weighted mean P_b S⁻¹ b_f + P_f S⁻¹ b_b, S = P_f + P_b (the README's gain
-    // form rearranged). A pass still in its first acquisition has P = 0 and keeps its initial
-    // bias; this reads it, as the plugin does today, as certainty. That is the plugin's bug of
-    // DISABLED_IsNearTheTruthWhileAPassIsInItsFirstAcquisition below: when it is fixed, such a
-    // pass must be skipped here too (as one that has not started).
+    // form rearranged).
     const Eigen::Matrix3d pb = backward.bias_covariance();
     const Eigen::Matrix3d sum = pf[k] + pb;
     if (sum.diagonal().minCoeff() > 0.0) {
@@ -254,9 +252,9 @@ INSTANTIATE_TEST_SUITE_P(Attitude, AttitudeSmootherReference,
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The smoothed bias against the simulated truth (a constant bias), on the samples where both
-// passes have learnt something or one has not started (its estimate then stands alone), and on
-// those where a pass is in its first acquisition (it has an attitude, P_b = 0 and b̂ =
-// initial_bias: it has learnt nothing either).
+// passes have learnt something, and on those where a pass is in its first acquisition (it has an
+// attitude, P_b = 0 and b̂ = initial_bias: it has learnt nothing yet, and the other pass's
+// estimate must stand alone).
 struct BiasErrors {
   double settled = 0.0, acquiring = 0.0;                          // max |b̂_s − b|_∞, rad/s
   double inclination_settled = 0.0, inclination_acquiring = 0.0;  // max inclination error, rad
@@ -310,18 +308,11 @@ TEST(AttitudeSmootherBias, IsNearTheTruthWhereBothPassesHaveLearnt) {
   EXPECT_LT(e.settled, 2e-3);
 }
 
-// DISABLED: a pass in its first acquisition is fused as if certain. Its bias covariance is zero
-// until the acquisition ends (attitude_filter.cc end_acquisition), and attitude_smoother.cc
-// smooth_bias() skips only a pass that is not initialized() (no accelerometer sample yet), so
-// (S1) gives W = 0 (forward acquiring: b̂_s = b̂_f = initial_bias) or W = I (backward acquiring:
-// b̂_s = −b̂_b = initial_bias). Measured: 6.0e-3 rad/s (the whole true |b_y|) on the 455
-// samples of the first 1.5 s and the last 3 s of this log, against 1.1e-3 elsewhere (the
-// inclination hardly suffers here: 1.107° at most there, 1.109° elsewhere). Fix: treat
-// a pass whose bias covariance is still zero as not started (forward_started[k] =
-// forward.initialized() && !forward.bias_covariance().isZero(0.0), and the same test for the
-// backward pass before the fusion).
-TEST(AttitudeSmootherBias, DISABLED_IsNearTheTruthWhileAPassIsInItsFirstAcquisition) {
+// (Until 703bd33 such a pass was fused as if certain: the smoothed bias was initial_bias there,
+// 6.0e-3 rad/s off on the 455 samples of the first 1.5 s and the last 3 s of this log.)
+TEST(AttitudeSmootherBias, IsNearTheTruthWhileAPassIsInItsFirstAcquisition) {
   const BiasErrors e = smoothed_bias_errors();
+  EXPECT_GT(e.acquiring_samples, 300);
   EXPECT_LT(e.acquiring, 2e-3);
 }
 
