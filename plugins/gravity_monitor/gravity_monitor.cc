@@ -37,7 +37,7 @@ void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm, doub
 
 // Vector Mahalanobis test of §5.3 with F1's own gyro-propagated gravity direction û.
 bool GravityMonitor::vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro,
-                                 double g_pred, double dt, double median_dt) {
+                                 double g_pred, double dt, double median_dt, bool needed) {
   // û ← exp(−[ω]× dt)·û (u = Rᵀe_z obeys u̇ = u × ω), Rodrigues' formula with k = −ω dt, a = |k|:
   //   û ← û cos a + (k × û) sin(a)/a + k (k·û) (1 − cos a)/a².
   // A sample turns by less than 0.1 rad but at extreme rates: there sin(a)/a and (1 − cos a)/a²
@@ -60,6 +60,7 @@ bool GravityMonitor::vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d
   // p_u += σ_ω²·T̄·dt: σ_ω per sample as the density σ_ω²·T̄ ((σ_ω T)² on a regular log).
   p_u_ += config_.sigma_gyro * config_.sigma_gyro * median_dt * dt;
   if (!u_seeded_) return true;  // no reference direction yet: the norm test decides
+  if (!needed) return false;    // another test rejected the sample: d² would not change that
   // "more than lockout_s without an accept" = more than lround(lockout_s / T̄) samples.
   if (since_accept_ > config_.lockout_s + 0.5 * median_dt && gyro.norm() < config_.lockout_omega) {
     // Lock-out guard: nothing accepted for long while the gyro says "still": norm test alone.
@@ -124,7 +125,7 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
     if (config_.gyro_gate > 0.0 && gyro != nullptr)
       raw = raw && gyro_ok && gyro->squaredNorm() < config_.gyro_gate * config_.gyro_gate;
     if (config_.vector_test && gyro_ok) {
-      const bool vector_ok = vector_test(accel, *gyro, g_hat_, long_gap ? 0.0 : dt, median_dt);
+      const bool vector_ok = vector_test(accel, *gyro, g_hat_, long_gap ? 0.0 : dt, median_dt, raw);
       raw = raw && vector_ok;
     }
     // Rest (§13.6): quasi-static whatever the tests said; a rejecting norm test means ĝ is

@@ -87,7 +87,7 @@ struct GravityMonitorOutput {
   double g_hat = 0.0;        // ĝ after this step, m/s²
   double innovation = 0.0;   // e = ‖a‖ − ĝ⁻, m/s²
   double s = 0.0;            // S_g, (m/s²)²
-  double mahalanobis = 0.0;  // d² of the vector test (0 when off)
+  double mahalanobis = 0.0;  // d² of the vector test (0 when off or another test rejected)
 };
 
 class GravityMonitor {
@@ -119,7 +119,7 @@ class GravityMonitor {
 
  private:
   bool vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro, double g_pred, double dt,
-                   double median_dt);
+                   double median_dt, bool needed);
   void track_direction(const Eigen::Vector3d& a);
 
   GravityMonitorConfig config_;

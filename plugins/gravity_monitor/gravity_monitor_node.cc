@@ -99,7 +99,8 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
   ports.output("g_hat", types::kScalar, g_out_, "gravity magnitude estimate, m/s²");
   ports.output("innovation", types::kScalar, innovation_out_, "‖a‖ − ĝ, m/s²");
   ports.output("S", types::kScalar, s_out_, "innovation variance, (m/s²)²");
-  ports.output("mahalanobis", types::kScalar, d2_out_, "vector test d² (0 when off)");
+  ports.output("mahalanobis", types::kScalar, d2_out_,
+               "vector test d² (0 when off or another test rejected)");
 }
 
 void GravityMonitorNode::start() {

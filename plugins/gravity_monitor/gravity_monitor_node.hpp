@@ -9,7 +9,7 @@
 //           g_hat      scalar  ĝ, m/s²
 //           innovation scalar  ‖a‖ − ĝ⁻, m/s²
 //           S          scalar  P_g⁻ + R_g, (m/s²)²
-//           mahalanobis scalar d² of the vector test (0 when off)
+//           mahalanobis scalar d² of the vector test (0 when off or another test rejected)
 // Time: from the accel port's stamps (fusegraph::SampleClock): dt per sample, durations in
 // seconds; repeated/backward/non-finite stamps skipped and counted; a gap above max_gap_s
 // restarts the debounce and the vector test's direction (re-acquisition).
