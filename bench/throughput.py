@@ -2,16 +2,17 @@
 """End-to-end throughput of `fusegraph run` on CSV logs (DESIGN "Performance": >= 1 million
 samples/s, streamed, memory independent of the log length). docs/PERFORMANCE.md has the figures.
 
-Runs configs/broad/hybrid_robust.yaml (csv_source -> gravity_monitor -> hybrid_filter -> csv_sink
-with 15 output columns) under /usr/bin/time -v on
+Runs a pipeline (default configs/broad/hybrid_robust.yaml: csv_source -> gravity_monitor ->
+hybrid_filter -> csv_sink with 15 output columns; --config configs/orientation.yaml for the
+recommended orientation pipeline) under /usr/bin/time -v on
   (a) a BROAD trial as shipped (.csv.gz, ~50 000 rows),
   (b) a long log: that trial's rows replicated N times with the time shifted (plain .csv),
   (c) the same long log gzip-compressed (level 6, as the BROAD files),
 and prints samples per second by wall-clock and by CPU time (user + system) and the peak resident
 memory. The long logs go to a temporary folder (never the repository) and are removed after.
 
-  bench/throughput.py [--fusegraph build/bin/fusegraph] [--trial 07] [--copies 40] [--runs 3]
-                      [--baseline OTHER/bin/fusegraph]
+  bench/throughput.py [--fusegraph build/bin/fusegraph] [--config CONFIG] [--trial 07]
+                      [--copies 40] [--runs 3] [--baseline OTHER/bin/fusegraph]
 
 --baseline measures another build (e.g. an older commit's) on the same inputs, run for run
 interleaved with --fusegraph so that both see the same machine load.
@@ -45,10 +46,10 @@ def replicate(trial, copies, out_csv):
     return len(rows) * copies
 
 
-def run_once(fusegraph, log, out):
+def run_once(fusegraph, log, out, config=CONFIG):
     if os.path.exists(out):
         os.remove(out)  # replacing a large old file costs the rename its unlink
-    cmd = ["/usr/bin/time", "-v", fusegraph, "run", CONFIG, "--set", "imu.path=" + log,
+    cmd = ["/usr/bin/time", "-v", fusegraph, "run", config, "--set", "imu.path=" + log,
            "--set", "out.path=" + out, "-q"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
@@ -64,11 +65,11 @@ def run_once(fusegraph, log, out):
     return wall_s, cpu_s, rss_mb
 
 
-def measure(name, builds, log, samples, out, runs):
+def measure(name, builds, log, samples, out, runs, config):
     results = {label: [] for label, _ in builds}
     for _ in range(runs):
         for label, fusegraph in builds:
-            results[label].append(run_once(fusegraph, log, out))
+            results[label].append(run_once(fusegraph, log, out, config))
     for label, _ in builds:
         r = results[label]
         wall = min(x[0] for x in r)
@@ -82,6 +83,7 @@ def measure(name, builds, log, samples, out, runs):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--fusegraph", default=os.path.join(ROOT, "build", "bin", "fusegraph"))
+    ap.add_argument("--config", default=CONFIG, help="the pipeline (nodes imu and out)")
     ap.add_argument("--trial", default="07", help="BROAD trial number (file name prefix)")
     ap.add_argument("--copies", type=int, default=40, help="replicas in the long log")
     ap.add_argument("--runs", type=int, default=3, help="runs per case (best wall/CPU, max RSS)")
@@ -104,10 +106,12 @@ def main():
         print("| input | build | samples | wall (s) | CPU (s) | M samples/s (wall) | "
               "M samples/s (CPU) | peak RSS (MB) |")
         print("|---|---|---:|---:|---:|---:|---:|---:|")
-        measure("BROAD " + os.path.basename(trial), builds, trial, trial_rows, out, a.runs)
-        measure("%d× trial, plain .csv" % a.copies, builds, long_csv, long_rows, out, a.runs)
+        measure("BROAD " + os.path.basename(trial), builds, trial, trial_rows, out, a.runs,
+                a.config)
+        measure("%d× trial, plain .csv" % a.copies, builds, long_csv, long_rows, out, a.runs,
+                a.config)
         measure("%d× trial, .csv.gz" % a.copies, builds, long_csv + ".gz", long_rows, out,
-                a.runs)
+                a.runs, a.config)
         print("\nload average while measuring: %.1f %.1f %.1f (on %d cores)" %
               (os.getloadavg() + (os.cpu_count(),)))
     finally:
