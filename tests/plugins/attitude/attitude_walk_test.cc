@@ -117,7 +117,7 @@ TEST(AttitudeSmootherAccuracy, IsMoreAccurateThanTheFilter) {
         "seed %llu: inclination RMSE from 10 s: filter %.4f°, smoother %.4f° (×%.2f); "
         "smoother over the whole log %.4f°\n",
         static_cast<unsigned long long>(seed), ef / kDeg, es / kDeg, es / ef, es_all / kDeg);
-    // Measured ×0.97 and ×0.80.
+    // Measured ×0.86 and ×0.66.
     EXPECT_LT(es, ef);
     EXPECT_LT(es_all, ef);  // even with the start, which the filter is not charged for
   }
