@@ -1,5 +1,6 @@
 // CsvWriter: exact round trip of doubles, formatting, atomic output (temporary + rename), gzip.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -150,6 +151,57 @@ TEST_F(CsvTest, UncommittedWriterLeavesNoFileAndKeepsAnExistingOne) {
   }
   EXPECT_EQ(slurp(p), "t\n2.5\n");
   EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"});
+}
+
+// Issue 13 item 9: an output path that is an input being read (by any spelling: here through a
+// symbolic link and a "./" path) is refused with a message naming it, and the recording is intact;
+// once the reader is gone the same path can be written.
+TEST_F(CsvTest, AWriterRefusesToReplaceAFileBeingRead) {
+  const std::string in = (dir_ / "log.csv").string();
+  std::ofstream(in) << "t,x\n0,1\n1,2\n";
+  const std::string link = (dir_ / "alias.csv").string();
+  fs::create_symlink(in, link);
+  {
+    CsvReader r(in);
+    for (const std::string& out : {in, link, (dir_ / "." / "log.csv").string()}) {
+      try {
+        CsvWriter w(out, {"t"});
+        ADD_FAILURE() << "no error for " << out;
+      } catch (const CsvError& e) {
+        EXPECT_NE(std::string(e.what()).find("being read as an input"), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find(out), std::string::npos) << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(slurp(in), "t,x\n0,1\n1,2\n");
+  CsvWriter w(in, {"t"});
+  w.write_row(std::vector<double>{3.0});
+  w.commit();
+  EXPECT_EQ(slurp(in), "t\n3\n");
+}
+
+// A temporary left by a killed run ("<path>.tmp.<pid>" of a process that no longer exists) is
+// deleted by the next writer of that path; one of a live process (this one) is kept.
+TEST_F(CsvTest, StaleTemporariesOfDeadProcessesAreRemoved) {
+  const std::string p = (dir_ / "out.csv").string();
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);  // reaped: its pid is free now
+  const std::string stale = p + ".tmp." + std::to_string(child);
+  const std::string stale2 = stale + ".3";
+  const std::string live = p + ".tmp." + std::to_string(::getpid()) + ".7";
+  for (const std::string& f : {stale, stale2, live}) std::ofstream(f) << "partial\n";
+  {
+    CsvWriter w(p, {"t"});
+    w.commit();
+  }
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(stale2));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(p));
 }
 
 TEST_F(CsvTest, TwoWritersOnOnePathDoNotShareATemporary) {

@@ -16,6 +16,7 @@
 #include "csv_blocks.hpp"
 #include "csv_cell.hpp"
 #include "fusegraph/io/csv.hpp"
+#include "open_inputs.hpp"
 
 namespace fusegraph {
 namespace {
@@ -46,6 +47,7 @@ CsvError::CsvError(std::string file, std::int64_t line, std::string column, std:
 
 struct CsvReader::Impl {
   std::string path;
+  std::unique_ptr<io::OpenInput> open_input;  // CsvWriter refuses to replace this file
   CsvReadOptions opt;
   double file_size = 0.0;
   std::unique_ptr<csv_detail::BlockFiller> filler;
@@ -215,6 +217,7 @@ CsvReader::CsvReader(const std::string& path, const CsvReadOptions& options)
   r.path = path;
   r.opt = options;
   auto source = io::open_byte_source(path);
+  r.open_input = std::make_unique<io::OpenInput>(path);
   std::error_code ec;
   r.file_size = static_cast<double>(std::filesystem::file_size(path, ec));
   const std::size_t capacity = std::clamp<std::size_t>(options.buffer_bytes, 64, kMaxBuffer);

@@ -8,6 +8,7 @@
 // or by commit(). commit() drains the thread, flushes, fsyncs and renames the temporary over the
 // final path: readers see either the old file or the complete new one.
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -25,6 +26,7 @@
 #include <thread>
 
 #include "fusegraph/io/csv.hpp"
+#include "open_inputs.hpp"
 
 namespace fusegraph {
 namespace {
@@ -259,6 +261,32 @@ struct CsvWriter::Impl {
   }
 };
 
+namespace {
+
+// "<path>.tmp.<pid>[.<k>]" files whose process no longer exists were left by a killed run: they
+// are deleted (issue 13 item 9). A live process's temporary is never touched.
+void remove_stale_temporaries(const std::string& path) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
+  const std::string prefix = target.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(prefix)) continue;
+    const std::string rest = name.substr(prefix.size());
+    long pid = 0;
+    const auto [end, err] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
+    if (err != std::errc() || pid <= 0 || (end != rest.data() + rest.size() && *end != '.')) {
+      continue;
+    }
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::filesystem::remove(entry.path(), ec);
+    }
+  }
+}
+
+}  // namespace
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header,
                      const CsvWriteOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -274,6 +302,11 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
   if (std::filesystem::is_directory(path, ec)) {
     throw CsvError(path, 0, "", "cannot write: is a folder");
   }
+  if (io::OpenInputs::instance().contains(io::OpenInputs::identify(path))) {
+    throw CsvError(path, 0, "",
+                   "cannot write: this file is being read as an input (the output would replace "
+                   "it); choose another output path");
+  }
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) {
     std::filesystem::create_directories(parent, ec);
@@ -281,6 +314,7 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
       throw CsvError(path, 0, "", "cannot create folder " + parent.string() + ": " + ec.message());
     }
   }
+  remove_stale_temporaries(path);
   // "<path>.tmp.<pid>", or "<path>.tmp.<pid>.<k>" if another writer in this process has it.
   const std::string base = path + ".tmp." + std::to_string(::getpid());
   for (int k = 0; w.fd < 0; ++k) {
