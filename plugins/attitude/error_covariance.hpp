@@ -12,7 +12,7 @@
 //   X_vv = P_vv + D P_ev + E P_bv    X_ve = P_ve + D P_ee + E P_be    X_vb = P_vb + D P_eb + E P_bb
 //   P'_vv = X_vv + X_ve Dᵀ + X_vb Eᵀ       P'_ve = X_ve + X_vb Cᵀ      P'_vb = X_vb
 //   P'_ee = P_ee + V + Vᵀ + W Cᵀ           P'_eb = P_eb + W            P'_bb = P_bb
-// (tests/plugins/attitude_reference_test.cc checks it against the dense product).
+// (tests/plugins/attitude/attitude_error_covariance_test.cc checks it against the dense product).
 // Invariant: the stored blocks are those of a symmetric matrix (vv, ee, bb symmetric).
 #pragma once
 
