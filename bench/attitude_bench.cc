@@ -122,21 +122,8 @@ class MemoryTrialSource final : public Source {
 };
 FUSEGRAPH_REGISTER_NODE(MemoryTrialSource, "bench_memory_trial", "in-memory trial replay (bench)");
 
-class ConsumeNode final : public Node {
- public:
-  void configure(const Params&, Ports& ports) override {
-    ports.input("in", types::kAny, in_, "the estimate");
-  }
-  void step(const Tick&) override {
-    if (in_.valid()) sum_ += in_.data()[0];
-    benchmark::DoNotOptimize(sum_);
-  }
-
- private:
-  InputPort<Eigen::Dynamic> in_;
-  double sum_ = 0.0;
-};
-FUSEGRAPH_REGISTER_NODE(ConsumeNode, "bench_attitude_consume", "reads the estimate (bench)");
+FUSEGRAPH_REGISTER_NODE(test_support::ConsumeNode, "bench_attitude_consume",
+                        "reads the estimate (bench)");
 
 std::string pipeline(int variant, long samples) {
   std::string y =

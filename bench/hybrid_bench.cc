@@ -161,23 +161,7 @@ void BM_AngleFilter(benchmark::State& state) {
 }
 BENCHMARK(BM_AngleFilter)->Arg(0)->Arg(1)->Arg(2)->ArgName("update");
 
-// The consumer of the estimate: reads one input (any type) and keeps a checksum, so that a
-// pipeline pays for the outputs a real one reads (nodes skip computing outputs nobody reads).
-class ConsumeNode final : public Node {
- public:
-  void configure(const Params&, Ports& ports) override {
-    ports.input("in", types::kAny, in_, "the estimate");
-  }
-  void step(const Tick&) override {
-    if (in_.valid()) sum_ += in_.data()[0];
-    benchmark::DoNotOptimize(sum_);
-  }
-
- private:
-  InputPort<Eigen::Dynamic> in_;
-  double sum_ = 0.0;
-};
-FUSEGRAPH_REGISTER_NODE(ConsumeNode, "bench_consume", "reads the estimate (bench)");
+FUSEGRAPH_REGISTER_NODE(test_support::ConsumeNode, "bench_consume", "reads the estimate (bench)");
 
 const char* kSourceYaml = "  imu: {type: bench_memory_imu, params: {samples: SAMPLES}}\n";
 // Variants 1–3 end in `sink`, which reads the filter's quaternion (ESTIMATE) or Euler angles.

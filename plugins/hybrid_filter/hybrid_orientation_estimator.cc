@@ -115,8 +115,10 @@ void HybridOrientationEstimator::finish_rest_initialisation() {
 }
 
 bool HybridOrientationEstimator::state_finite() const {
-  return angle_.quaternion().coeffs().allFinite() && angle_.covariance().allFinite() &&
-         drift_.state().allFinite() && drift_.covariance().allFinite();
+  // A NaN or an infinity anywhere makes the sum non-finite: one test per step on the hot path
+  // instead of one per entry (an overflow of the sum itself would only cost a needless reset).
+  return std::isfinite(angle_.quaternion().coeffs().sum() + angle_.covariance().sum() +
+                       drift_.state().sum() + drift_.covariance().sum());
 }
 
 // The state went non-finite (inputs inside the range cannot do that, but a range set to infinity

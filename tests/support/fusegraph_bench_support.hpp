@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "fusegraph/node.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fusegraph::test_support {
@@ -30,5 +31,23 @@ inline void run_graph_benchmark(benchmark::State& state, const std::string& yaml
       benchmark::Counter(static_cast<double>(state.iterations() * samples),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+
+/// The consumer of an estimate: reads one input (any type) and keeps a checksum, so that a
+/// pipeline pays for the outputs a real one reads (nodes skip computing outputs nobody reads).
+/// A bench registers it under a type name of its own with FUSEGRAPH_REGISTER_NODE.
+class ConsumeNode final : public Node {
+ public:
+  void configure(const Params&, Ports& ports) override {
+    ports.input("in", types::kAny, in_, "the estimate");
+  }
+  void step(const Tick&) override {
+    if (in_.valid()) sum_ += in_.data()[0];
+    benchmark::DoNotOptimize(sum_);
+  }
+
+ private:
+  InputPort<Eigen::Dynamic> in_;
+  double sum_ = 0.0;
+};
 
 }  // namespace fusegraph::test_support

@@ -193,13 +193,9 @@ std::vector<ReferenceEstimate> reference_smooth(const std::vector<AttitudeSmooth
   return out;
 }
 
-class AttitudeSmootherReference : public ::testing::TestWithParam<ReferenceCase> {};
-
-TEST_P(AttitudeSmootherReference, AgreesWithTheLongWay) {
-  const AttitudeFilterParams p = GetParam().params;
-  const std::vector<ImuSample> data = reference_log(12);
+// The log as the smoother's samples.
+std::vector<AttitudeSmoother::Sample> smoother_samples(const std::vector<ImuSample>& data) {
   std::vector<AttitudeSmoother::Sample> samples;
-  AttitudeSmoother smoother(p);
   for (const ImuSample& d : data) {
     AttitudeSmoother::Sample s;
     s.t = d.t;
@@ -208,8 +204,18 @@ TEST_P(AttitudeSmootherReference, AgreesWithTheLongWay) {
     s.has_accel = d.has_accel;
     s.quasi_static = d.quasi_static;
     samples.push_back(s);
-    smoother.add(s);
   }
+  return samples;
+}
+
+class AttitudeSmootherReference : public ::testing::TestWithParam<ReferenceCase> {};
+
+TEST_P(AttitudeSmootherReference, AgreesWithTheLongWay) {
+  const AttitudeFilterParams p = GetParam().params;
+  const std::vector<ImuSample> data = reference_log(12);
+  const std::vector<AttitudeSmoother::Sample> samples = smoother_samples(data);
+  AttitudeSmoother smoother(p);
+  for (const AttitudeSmoother::Sample& s : samples) smoother.add(s);
   smoother.smooth();
   const std::vector<ReferenceEstimate> ref = reference_smooth(samples, p);
   double worst_q = 0.0, worst_b = 0.0, worst_f = 0.0, worst_truth = 0.0;
@@ -264,18 +270,9 @@ struct BiasErrors {
 BiasErrors smoothed_bias_errors() {
   const AttitudeFilterParams p;
   const std::vector<ImuSample> data = reference_log(12);
-  std::vector<AttitudeSmoother::Sample> samples;
+  const std::vector<AttitudeSmoother::Sample> samples = smoother_samples(data);
   AttitudeSmoother smoother(p);
-  for (const ImuSample& d : data) {
-    AttitudeSmoother::Sample s;
-    s.t = d.t;
-    s.gyro = d.gyro;
-    s.accel = d.accel;
-    s.has_accel = d.has_accel;
-    s.quasi_static = d.quasi_static;
-    samples.push_back(s);
-    smoother.add(s);
-  }
+  for (const AttitudeSmoother::Sample& s : samples) smoother.add(s);
   smoother.smooth();
   const std::vector<ReferenceEstimate> ref = reference_smooth(samples, p);
   const Eigen::Vector3d truth(0.004, -0.006, 0.003);
