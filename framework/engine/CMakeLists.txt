@@ -21,6 +21,8 @@ add_library(engine SHARED
   src/plugin_search.cc
   src/graph.cc
   src/graph_builder.cc
+  src/input_node.cc
+  src/pipeline.cc
 )
 add_library(fusegraph::engine ALIAS engine)
 add_library(fusegraph::framework ALIAS engine)

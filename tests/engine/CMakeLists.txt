@@ -28,3 +28,9 @@ add_dependencies(loader_test test_plugin_wrong_abi test_plugin_no_manifest
 target_compile_definitions(loader_test PRIVATE
   TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
   BASIC_PLUGIN="$<TARGET_FILE:fusegraph_basic>")
+
+# fusegraph::Pipeline and the `input` node: small graphs (basic), and the orientation pipeline
+# against the same graph driven by csv_source and csv_sink; counts allocations per step.
+fusegraph_add_test(pipeline_test SOURCES pipeline_test.cc pipeline_orientation_test.cc
+  LIBRARIES basic_objects attitude_objects gravity_monitor_objects csv_source_objects
+    csv_sink_objects plugin_entry fusegraph_test_support)

@@ -21,6 +21,8 @@ struct GraphAccess {
     ++out.readers_;
   }
   static void set_type(InputPortBase& in, const PortType& t) { in.type_ = t; }
+  /// A reader outside the graph (a Pipeline output), so that the node computes the port.
+  static void add_reader(OutputPortBase& out) { ++out.readers_; }
 };
 }  // namespace detail
 

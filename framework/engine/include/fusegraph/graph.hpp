@@ -94,6 +94,7 @@ class FUSEGRAPH_API Graph {
   struct Impl;
 
  private:
+  friend class Pipeline;  // fusegraph/pipeline.hpp: binds host inputs and outputs to the ports
   explicit Graph(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
