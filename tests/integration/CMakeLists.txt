@@ -60,6 +60,12 @@ add_test(NAME install_and_custom_plugin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_and_custom_plugin.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_custom_plugin PROPERTIES TIMEOUT 600 LABELS integration)
+# A program that embeds the orientation pipeline (examples/embed), against the installed package:
+# it writes what `fusegraph run configs/orientation.yaml` writes on the same CSV.
+add_test(NAME embed_example
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embed_example.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(embed_example PROPERTIES TIMEOUT 600 LABELS integration)
 
 # Every config under configs/ runs as shipped, from another working directory (issue 14 item 2).
 add_test(NAME shipped_configs
