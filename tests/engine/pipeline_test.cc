@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fusegraph/plugin.hpp"
 #include "fusegraph_test_support.hpp"
 
 namespace fusegraph {
@@ -228,6 +229,33 @@ TEST(Pipeline, ConfigErrorsNameFileLineAndKey) {
       "      outputs: {a: {type: scalar, columns: [a]}}\n"
       "  imu: {type: input, params: {outputs: {u: {type: vector3}}}}\n",
       3, "nodes.file", "its first source must be an 'input' node, not csv_source");
+}
+
+TEST(Pipeline, APlainGraphSaysWhereInputNodesBelong) {
+  Registry fresh;  // without `input`, as `fusegraph run` has it
+  fresh.add_static(detail::local_manifest());
+  GraphOptions o;
+  o.registry = &fresh;
+  o.scan_plugins = false;
+  try {
+    Graph::from_yaml(kGainYaml, "gain.yaml", ".", o);
+    ADD_FAILURE() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_EQ(e.key(), "nodes.imu.type");
+    EXPECT_NE(std::string(e.what()).find("fusegraph::Pipeline"), std::string::npos) << e.what();
+  }
+  // A registry a Pipeline has used knows `input`; a plain graph still cannot run one (its clock
+  // would never end).
+  Pipeline p = gain_pipeline();
+  Graph g = test_support::build_graph(kGainYaml, ".", {}, "gain.yaml");
+  try {
+    g.run();
+    ADD_FAILURE() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "nodes.imu");
+    EXPECT_NE(std::string(e.what()).find("fusegraph::Pipeline"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Pipeline, FromFileAppliesOverrides) {

@@ -149,7 +149,13 @@ class Builder {
       try {
         rec.node = registry_->create(rec.type);
       } catch (const PluginError& e) {
-        throw ConfigError(type->where, scope + ".type", e.what());
+        // `input` exists only in a Pipeline's registry: say where it belongs.
+        throw ConfigError(type->where, scope + ".type",
+                          rec.type == "input"
+                              ? std::string("an 'input' node is set by a host program through "
+                                            "fusegraph::Pipeline (fusegraph/pipeline.hpp); to "
+                                            "run from a file, use a source such as csv_source")
+                              : std::string(e.what()));
       }
       detail::GraphAccess::set_name(*rec.node, name);
       Params params(spec->get("params"), scope + ".params", base_dir_);

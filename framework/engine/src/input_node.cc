@@ -76,6 +76,16 @@ void InputNode::publish(double time) {
   }
 }
 
+void InputNode::start() {
+  if (!hosted_) {
+    throw ConfigError({}, "nodes." + name(),
+                      "an 'input' node is set by a host program through fusegraph::Pipeline "
+                      "(fusegraph/pipeline.hpp); to run from a file, use a source such as "
+                      "csv_source");
+  }
+  // Nothing to reset: values the host staged before the first step belong to it.
+}
+
 bool InputNode::advance(double* time) {
   *time = time_;
   publish(time_);

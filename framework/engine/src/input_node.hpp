@@ -46,6 +46,7 @@ class InputNode final : public Source {
   using Slot = InputSlot;
 
   void configure(const Params& p, Ports& ports) override;
+  void start() override;
   bool advance(double* time) override;
   void step(const Tick& tick) override;
   void reset() override;
@@ -59,6 +60,8 @@ class InputNode final : public Source {
     time_ = t;
     dropped_ = dropped;
   }
+  /// Set by the Pipeline that drives this node; a plain Graph cannot (nothing would end its run).
+  void set_hosted() { hosted_ = true; }
   /// Forgets what the host staged (for a skipped step). `skipped`: count it in the report.
   void discard(bool skipped);
   /// The slot of output `port`, or nullptr.
@@ -71,6 +74,7 @@ class InputNode final : public Source {
   double time_ = 0.0;
   std::int64_t dropped_ = 0;
   std::int64_t skipped_ = 0;
+  bool hosted_ = false;
 };
 
 /// The manifest that registers `input` (libfusegraph's only built-in node type).

@@ -94,7 +94,10 @@ Pipeline Pipeline::from_config(ConfigPtr root, const std::string& name, const st
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {
     NodeRecord& rec = g.nodes[i];
     auto* in = dynamic_cast<detail::InputNode*>(rec.node.get());
-    if (in != nullptr) p->inputs.push_back({rec.name, in});
+    if (in != nullptr) {
+      in->set_hosted();
+      p->inputs.push_back({rec.name, in});
+    }
     if (i == g.clock) {
       if (in == nullptr) {
         throw ConfigError(rec.where, "nodes." + rec.name,
