@@ -184,6 +184,7 @@ TEST(Pipeline, UnknownNamesListWhatExists) {
   EXPECT_THROW(p.output("nowhere.out"), std::invalid_argument);
   Pipeline::Input u = p.input("imu.u");
   EXPECT_THROW(u.set(std::vector<double>{1.0, 2.0}), std::invalid_argument);  // wrong size
+  EXPECT_THROW(u.set(Eigen::Vector2d(1.0, 2.0), 0.0), std::invalid_argument);
 }
 
 TEST(Pipeline, AnOutputNobodyReadsCannotBeAskedForAfterStart) {

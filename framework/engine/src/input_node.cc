@@ -37,7 +37,9 @@ void InputNode::configure(const Params& p, Ports& ports) {
     } else {
       o.fail("", "give the port a 'type' (e.g. vector3) or a 'size'");
     }
-    slot->staged.assign(static_cast<size_t>(slot->type.dim), 0.0);
+    slot->values.assign(static_cast<size_t>(slot->type.dim), 0.0);
+    slot->host.data = slot->values.data();
+    slot->host.dim = slot->type.dim;
     slots_.push_back(std::move(slot));
   }
   for (auto& s : slots_) ports.output(s->name, s->type, s->port, "set by the host program");
@@ -52,16 +54,17 @@ InputNode::Slot* InputNode::slot(const std::string& port) {
 
 void InputNode::publish(double time) {
   for (auto& s : slots_) {
-    if (!s->staged_valid) {
+    HostSample& h = s->host;
+    if (!h.valid) {
       ++s->missing;
       s->port.invalidate(time);
       continue;
     }
-    const double stamp = s->staged_stamped ? s->staged_stamp : time;
+    const double stamp = h.stamped ? h.stamp : time;
     bool finite = true;
     auto v = s->port.value();
     for (int i = 0; i < v.size(); ++i) {
-      v[i] = s->staged[static_cast<size_t>(i)];
+      v[i] = h.data[i];
       finite = finite && std::isfinite(v[i]);
     }
     if (finite) {
@@ -71,8 +74,7 @@ void InputNode::publish(double time) {
       s->port.invalidate(stamp);
     }
     // Consumed: next cycle the port is invalid unless the host sets it again.
-    s->staged_valid = false;
-    s->staged_stamped = false;
+    h.valid = h.stamped = false;
   }
 }
 
@@ -95,13 +97,13 @@ bool InputNode::advance(double* time) {
 void InputNode::step(const Tick& tick) { publish(tick.time); }
 
 void InputNode::discard(bool skipped) {
-  for (auto& s : slots_) s->staged_valid = s->staged_stamped = false;
+  for (auto& s : slots_) s->host.valid = s->host.stamped = false;
   if (skipped) ++skipped_;
 }
 
 void InputNode::reset() {
   for (auto& s : slots_) {
-    s->staged_valid = s->staged_stamped = false;
+    s->host.valid = s->host.stamped = false;
     s->port.invalidate();
     s->missing = s->nonfinite = 0;
   }

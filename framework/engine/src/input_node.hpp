@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "fusegraph/node.hpp"
+#include "fusegraph/pipeline.hpp"
 #include "fusegraph/plugin.hpp"
 
 namespace fusegraph::detail {
@@ -33,10 +34,8 @@ struct InputSlot {
   std::string name;
   PortType type;
   OutputPort<Eigen::Dynamic> port;
-  std::vector<double> staged;  // sized once, in configure
-  bool staged_valid = false;
-  bool staged_stamped = false;
-  double staged_stamp = 0.0;
+  std::vector<double> values;  // sized once, in configure; host.data points here
+  HostSample host;
   std::int64_t missing = 0;    // steps without a value
   std::int64_t nonfinite = 0;  // values with a NaN or infinite component
 };

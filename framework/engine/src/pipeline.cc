@@ -119,7 +119,7 @@ Pipeline::Input Pipeline::input(std::string_view name) {
       known.push_back(r.node + "." + s->name);
       if (r.node != node) continue;
       if (port == s->name || (port.empty() && r.input->slots().size() == 1)) {
-        return Input(s.get());
+        return Input(s.get(), &s->host);
       }
     }
   }
@@ -195,43 +195,16 @@ RunSummary Pipeline::summary() const { return impl_->graph->summary(); }
 
 const Graph& Pipeline::graph() const { return *impl_->graph; }
 
-// Input handles: write into the node's staging slot; the next step publishes it.
+// Input handles: their hot path is inline (fusegraph/pipeline.hpp), writing into the node's
+// HostSample; the next step publishes it.
 
 const std::string& Pipeline::Input::name() const { return slot_->name; }
 const PortType& Pipeline::Input::type() const { return slot_->type; }
-int Pipeline::Input::dim() const { return slot_->type.dim; }
 
-void Pipeline::Input::set(std::span<const double> values, double stamp) {
-  set(values);
-  slot_->staged_stamped = true;
-  slot_->staged_stamp = stamp;
-}
-
-void Pipeline::Input::set(std::span<const double> values) {
-  if (values.size() != slot_->staged.size()) {
-    throw std::invalid_argument("input '" + slot_->name + "' takes " +
-                                std::to_string(slot_->staged.size()) + " values, not " +
-                                std::to_string(values.size()));
-  }
-  std::copy(values.begin(), values.end(), slot_->staged.begin());
-  mark();
-}
-
-void Pipeline::Input::set_invalid() { slot_->staged_valid = slot_->staged_stamped = false; }
-
-Eigen::Map<Eigen::VectorXd> Pipeline::Input::values() {
-  return Eigen::Map<Eigen::VectorXd>(slot_->staged.data(), slot_->type.dim);
-}
-
-void Pipeline::Input::mark(double stamp) {
-  slot_->staged_valid = true;
-  slot_->staged_stamped = true;
-  slot_->staged_stamp = stamp;
-}
-
-void Pipeline::Input::mark() {
-  slot_->staged_valid = true;
-  slot_->staged_stamped = false;
+void detail::wrong_input_size(const InputSlot* input, long given) {
+  throw std::invalid_argument("input '" + input->name + "' takes " +
+                              std::to_string(input->type.dim) + " values, not " +
+                              std::to_string(given));
 }
 
 }  // namespace fusegraph

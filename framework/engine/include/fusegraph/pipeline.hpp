@@ -56,6 +56,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
 #include <span>
 #include <string>
@@ -70,42 +71,73 @@ namespace fusegraph {
 
 namespace detail {
 struct InputSlot;
-}
+/// What the host staged for one input port since the last step. Owned by the input node, never
+/// moves; public only so that the handles' hot path is inline.
+struct HostSample {
+  double* data = nullptr;  // dim values
+  int dim = 0;
+  bool valid = false;
+  bool stamped = false;  // false: the step's time is the stamp
+  double stamp = 0.0;
+};
+/// Throws std::invalid_argument: `input` takes `dim` values, not `given`.
+[[noreturn]] FUSEGRAPH_API void wrong_input_size(const InputSlot* input, long given);
+}  // namespace detail
 
 class FUSEGRAPH_API Pipeline {
  public:
   /// A host input: one output port of an `input` node. Cheap to copy; valid as long as the
-  /// Pipeline it came from.
+  /// Pipeline it came from. A default-constructed one is unusable.
   class FUSEGRAPH_API Input {
    public:
     Input() = default;
+    /// The port's name ("gyro" of "imu.gyro").
     const std::string& name() const;
     const PortType& type() const;
-    int dim() const;
+    int dim() const { return sample_->dim; }
     /// Stages `dim()` values for the next step, stamped `stamp` (s), or the step's time.
-    void set(std::span<const double> values, double stamp);
-    void set(std::span<const double> values);
+    void set(std::span<const double> v, double stamp) {
+      set(v);
+      mark(stamp);
+    }
+    void set(std::span<const double> v) {
+      if (static_cast<long>(v.size()) != sample_->dim) {
+        detail::wrong_input_size(slot_, static_cast<long>(v.size()));
+      }
+      std::copy(v.begin(), v.end(), sample_->data);
+      mark();
+    }
     template <typename Derived>
     void set(const Eigen::DenseBase<Derived>& v, double stamp) {
-      values() = v;
+      set(v);
       mark(stamp);
     }
     template <typename Derived>
     void set(const Eigen::DenseBase<Derived>& v) {
+      if (v.size() != sample_->dim) detail::wrong_input_size(slot_, static_cast<long>(v.size()));
       values() = v;
       mark();
     }
     /// No sample this cycle (the default for an input not set since the last step).
-    void set_invalid();
+    void set_invalid() { sample_->valid = sample_->stamped = false; }
     /// In-place writing: fill values(), then mark() to stage them.
-    Eigen::Map<Eigen::VectorXd> values();
-    void mark(double stamp);
-    void mark();
+    Eigen::Map<Eigen::VectorXd> values() {
+      return Eigen::Map<Eigen::VectorXd>(sample_->data, sample_->dim);
+    }
+    void mark(double stamp) {
+      sample_->valid = sample_->stamped = true;
+      sample_->stamp = stamp;
+    }
+    void mark() {
+      sample_->valid = true;
+      sample_->stamped = false;
+    }
 
    private:
     friend class Pipeline;
-    explicit Input(detail::InputSlot* slot) : slot_(slot) {}
+    Input(detail::InputSlot* slot, detail::HostSample* sample) : slot_(slot), sample_(sample) {}
     detail::InputSlot* slot_ = nullptr;
+    detail::HostSample* sample_ = nullptr;
   };
 
   /// A read-only view of one output port (`node.port`) after the last step.
