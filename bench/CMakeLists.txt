@@ -36,3 +36,6 @@ endif()
 # pipeline (gravity_monitor + attitude_filter) through the graph.
 fusegraph_add_bench(attitude_bench SOURCES attitude_bench.cc
   LIBRARIES attitude_objects gravity_monitor_objects plugin_entry fusegraph_test_support)
+# fusegraph::Pipeline: ns per embedded step of configs/orientation.yaml (host inputs and outputs).
+fusegraph_add_bench(embed_bench SOURCES embed_bench.cc
+  LIBRARIES io attitude_objects gravity_monitor_objects plugin_entry fusegraph_test_support)
