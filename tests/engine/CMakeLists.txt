@@ -32,5 +32,6 @@ target_compile_definitions(loader_test PRIVATE
 # fusegraph::Pipeline and the `input` node: small graphs (basic), and the orientation pipeline
 # against the same graph driven by csv_source and csv_sink; counts allocations per step.
 fusegraph_add_test(pipeline_test SOURCES pipeline_test.cc pipeline_orientation_test.cc
+  counting_new.cc
   LIBRARIES basic_objects attitude_objects gravity_monitor_objects csv_source_objects
     csv_sink_objects plugin_entry fusegraph_test_support)

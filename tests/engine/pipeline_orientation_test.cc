@@ -2,44 +2,20 @@
 // fusegraph::Pipeline: it gives the numbers of the same graph driven by csv_source and written
 // by csv_sink (the independent path: file parsing, the clock's row handling, shortest-text
 // formatting), including missing cells and a repeated stamp; and its steps allocate nothing,
-// counted by the replaced global operator new below.
+// counted by the replaced global operator new (counting_new.cc).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "counting_new.hpp"
 #include "fusegraph/pipeline.hpp"
 #include "fusegraph_test_support.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Every allocation of the test program (and of libfusegraph and the nodes it runs) is counted.
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = nullptr;
-  const std::size_t align = std::max(static_cast<std::size_t>(a), sizeof(void*));
-  if (posix_memalign(&p, align, n == 0 ? 1 : n) == 0) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace fusegraph {
 namespace {
@@ -182,7 +158,7 @@ TEST(PipelineOrientation, StepsAllocateNothing) {
   p.start();
   const std::vector<Sample> data = samples();
   double checksum = 0.0;
-  const long before = g_allocations.load();
+  const long before = test_support::allocation_count();
   for (int pass = 0; pass < 2; ++pass) {
     const double offset = pass * 20.0;
     for (const Sample& s : data) {
@@ -192,13 +168,13 @@ TEST(PipelineOrientation, StepsAllocateNothing) {
       if (q.valid()) checksum += q[0];
     }
   }
-  const long during = g_allocations.load() - before;
+  const long during = test_support::allocation_count() - before;
   EXPECT_EQ(during, 0) << "allocations in " << 2 * data.size() << " steps";
   EXPECT_GT(checksum, 0.0);
   // The counter counts: building a pipeline allocates.
-  const long at_build = g_allocations.load();
+  const long at_build = test_support::allocation_count();
   Pipeline other = Pipeline::from_yaml(embed_yaml(), "embed.yaml", ".", static_graph_options());
-  EXPECT_GT(g_allocations.load(), at_build);
+  EXPECT_GT(test_support::allocation_count(), at_build);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 // step, in place of a csv_source. Any output port of any node (`node.port`) can be read after
 // the step. Plugins are found as for `fusegraph run` (the config's plugin_path,
 // $FUSEGRAPH_PLUGIN_PATH, the installed plugin folder); the host links fusegraph::framework only.
+// A host that links plugins statically passes its Registry in GraphOptions (`input` is added
+// to it).
 //
 // Worked example: the recommended orientation pipeline (configs/orientation.yaml) with its
 // csv_source replaced by host inputs and no sink:
@@ -46,7 +48,10 @@
 //     rows do (a cycle whose t does not is skipped and counted). A value set without a stamp is
 //     stamped t.
 //   - Outputs are resolved before the first step (nodes skip computing outputs nobody reads,
-//     and that is fixed when the graph starts); input() may be called at any time.
+//     and that is fixed when the graph starts; one the graph itself reads may come later);
+//     input() may be called at any time.
+//   - Several input nodes may feed one graph (sensors at different rates): every one is stepped
+//     each cycle, and a port the host did not set that cycle is invalid, as above.
 //   - The first source of the YAML (the clock) must be an `input` node, and every node must be
 //     a streaming one (no offline smoother: it needs the whole recording before it emits).
 //   - Configuration errors (from_file, from_yaml) are ConfigError with file, line and key, as in
