@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fusegraph/plugin.hpp"
@@ -32,7 +33,8 @@ connections:
 )";
 
 Pipeline gain_pipeline(std::vector<std::string> overrides = {}) {
-  return Pipeline::from_yaml(kGainYaml, "gain.yaml", ".", static_graph_options(overrides));
+  return Pipeline::from_yaml(kGainYaml, "gain.yaml", ".",
+                             static_graph_options(std::move(overrides)));
 }
 
 TEST(Pipeline, ValuesAndStampsPassThrough) {
