@@ -222,6 +222,8 @@ TEST(Pipeline, ConfigErrorsNameFileLineAndKey) {
                       "nodes.imu.params.outputs.u", "give the port a 'type'");
   expect_config_error("nodes:\n  imu: {type: input, params: {outputs: {}}}\n", 2,
                       "nodes.imu.params.outputs", "at least one output");
+  expect_config_error("nodes:\n  imu: {type: input}\n", 2, "nodes.imu.params.outputs",
+                      "at least one output");
   expect_config_error(
       "nodes:\n  imu: {type: input, params: {outputs: {u: {type: vector3}}, "
       "rate: 3}}\n",

@@ -158,7 +158,16 @@ class Builder {
                               : std::string(e.what()));
       }
       detail::GraphAccess::set_name(*rec.node, name);
-      Params params(spec->get("params"), scope + ".params", base_dir_);
+      // A node written without params still reads them from a map at its own line, so that
+      // "required parameter missing" names the file and line like every other error.
+      ConfigPtr params_node = spec->get("params");
+      if (!params_node || params_node->kind == ConfigNode::Kind::kNull) {
+        const Location where = params_node ? params_node->where : spec->where;
+        params_node = std::make_shared<ConfigNode>();
+        params_node->kind = ConfigNode::Kind::kMap;
+        params_node->where = where;
+      }
+      Params params(params_node, scope + ".params", base_dir_);
       try {
         rec.node->configure(params, rec.ports);
       } catch (const ConfigError&) {
