@@ -5,6 +5,7 @@ add_library(simulate STATIC
   src/walking.cc
   src/calibration_session.cc
   src/imu_synthesizer.cc
+  src/faults.cc
   src/scenario.cc
   src/simulate_files.cc
 )

@@ -33,6 +33,20 @@ void add_simulate_command(CLI::App& app, int& status) {
                 r.quasi_static_fraction, r.temperature_min, r.temperature_max);
     std::printf("  raw log      %s\n  ground truth %s\n  channels     %s\n", r.raw_path.c_str(),
                 r.truth_path.c_str(), r.calibration_path.c_str());
+    if (!r.faults_path.empty()) {
+      std::string events;
+      for (int t = 0; t < sim::kFaultTypeCount; ++t) {
+        const std::int64_t n = r.fault_events[static_cast<std::size_t>(t)];
+        if (n == 0) continue;
+        events += (events.empty() ? "" : ", ") +
+                  std::string(sim::fault_type_name(static_cast<sim::FaultType>(t))) + " " +
+                  std::to_string(n);
+      }
+      std::printf("  faults       %s: %s events; %lld rows written with a fault, %lld dropped\n",
+                  r.faults_path.c_str(), events.empty() ? "no" : events.c_str(),
+                  static_cast<long long>(r.faulted_rows),
+                  static_cast<long long>(r.samples - r.rows_written));
+    }
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -186,6 +187,9 @@ Scenario parse_scenario(const Params& p) {
     parse_channels(ch.child("accelerometer", "accelerometer channels"), s.channels.accel, "m/s²");
     parse_channels(ch.child("gyroscope", "gyroscope channels"), s.channels.gyro, "rad/s");
   }
+  s.faults = parse_faults(
+      p.maps("faults", "sensor faults injected into the written samples (faults.hpp)"),
+      s.kind == "walking" ? s.walking.duration : std::numeric_limits<double>::infinity());
   return s;
 }
 

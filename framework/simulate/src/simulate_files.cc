@@ -3,6 +3,7 @@
 #include <array>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 #include "fusegraph/io/csv.hpp"
 #include "fusegraph/io/imu_calibration.hpp"
@@ -52,6 +53,17 @@ SimulationResult simulate_to_files(const Scenario& scenario, const std::string& 
       "bias_z", "quasi_static", "temp", "wx", "wy", "wz",   "fx",    "fy",  "fz"};
   CsvWriter raw(result.raw_path, raw_header);
   CsvWriter truth(result.truth_path, truth_header);
+  // Faults act on the written samples only (faults.hpp): the truth rows stay complete.
+  const bool faulty = !scenario.faults.empty();
+  FaultInjector faults(scenario.faults, ch, scenario.errors.sample_rate, scenario.seed);
+  std::unique_ptr<CsvWriter> fault_log;
+  if (faulty) {
+    result.faults_path = (dir / (scenario.name + "_faults.csv")).string();
+    fault_log = std::make_unique<CsvWriter>(
+        result.faults_path, std::vector<std::string>{"stamp", "sample", "t", "faults"});
+  }
+  FaultRow fault_row;
+  std::array<double, 4> fault_log_row{};
 
   std::vector<double> raw_row(raw_header.size());
   std::array<double, 19> truth_row{};
@@ -60,12 +72,46 @@ SimulationResult simulate_to_files(const Scenario& scenario, const std::string& 
   result.temperature_min = std::numeric_limits<double>::infinity();
   result.temperature_max = -std::numeric_limits<double>::infinity();
   while (imu.next(s)) {
-    std::size_t i = 0;
-    raw_row[i++] = s.t;
-    for (int j = 0; j < s.gyro_raw.size(); ++j) raw_row[i++] = s.gyro_raw(j);
-    for (int j = 0; j < s.accel_raw.size(); ++j) raw_row[i++] = s.accel_raw(j);
-    raw_row[i++] = s.temperature;
-    raw.write_row(raw_row);
+    unsigned mask = 0;
+    if (faulty) {
+      // In SI per channel; a row no fault touches keeps its raw values bit for bit.
+      const double ref = ch.reference_temperature;
+      fault_row.stamp = s.t;
+      fault_row.gyro.resize(s.gyro_raw.size());
+      fault_row.accel.resize(s.accel_raw.size());
+      for (int j = 0; j < s.gyro_raw.size(); ++j) {
+        fault_row.gyro(j) = ch.gyro.to_si(j, s.gyro_raw(j), s.temperature, ref);
+      }
+      for (int j = 0; j < s.accel_raw.size(); ++j) {
+        fault_row.accel(j) = ch.accel.to_si(j, s.accel_raw(j), s.temperature, ref);
+      }
+      mask = faults.apply(s.index, fault_row);
+      if (mask != 0) {
+        for (int j = 0; j < s.gyro_raw.size(); ++j) {
+          s.gyro_raw(j) = ch.gyro.to_raw(j, fault_row.gyro(j), s.temperature, ref);
+        }
+        for (int j = 0; j < s.accel_raw.size(); ++j) {
+          s.accel_raw(j) = ch.accel.to_raw(j, fault_row.accel(j), s.temperature, ref);
+        }
+        ++result.faulted_rows;
+      }
+    }
+    if (!(mask & fault_bit(FaultType::kDropout))) {
+      std::size_t i = 0;
+      raw_row[i++] = faulty ? fault_row.stamp : s.t;
+      for (int j = 0; j < s.gyro_raw.size(); ++j) raw_row[i++] = s.gyro_raw(j);
+      for (int j = 0; j < s.accel_raw.size(); ++j) raw_row[i++] = s.accel_raw(j);
+      raw_row[i++] = s.temperature;
+      raw.write_row(raw_row);
+      ++result.rows_written;
+      if (faulty) {
+        fault_log_row = {fault_row.stamp, static_cast<double>(s.index), s.t,
+                         static_cast<double>(mask)};
+        fault_log->write_row(fault_log_row);
+      }
+    } else {
+      --result.faulted_rows;  // counted as dropped, not as written with a fault
+    }
 
     const Eigen::Vector4d q = rotation::to_wxyz(s.orientation);
     const Eigen::Vector3d e = rotation::quaternion_to_euler(s.orientation);
@@ -107,6 +153,10 @@ SimulationResult simulate_to_files(const Scenario& scenario, const std::string& 
 
   raw.commit();
   truth.commit();
+  if (fault_log) fault_log->commit();
+  for (int t = 0; t < kFaultTypeCount; ++t) {
+    result.fault_events[static_cast<std::size_t>(t)] = faults.events(static_cast<FaultType>(t));
+  }
   save_imu_calibration(cal, result.calibration_path);
   result.duration = static_cast<double>(result.samples) / scenario.errors.sample_rate;
   result.quasi_static_fraction =

@@ -27,6 +27,9 @@
 //   channels:                    # seed4 only: the true k (V per SI unit), α (V), β (V/°C)
 //     accelerometer: {gain: [4 values], offset: [4], thermal: [4]}
 //     gyroscope:     {gain: [4], offset: [4], thermal: [4]}
+//   faults:                      # sensor faults in the written samples (faults.hpp; README
+//   "Faults")
+//     - {type: nan, start: 10, duration: 0.5, sensor: gyro, axis: all}
 //
 // Output files, in the output folder (each written atomically):
 //   <name>.csv              raw log: t, gyro channels, accelerometer channels, temp
@@ -37,14 +40,20 @@
 //                           temp (°C), wx,wy,wz (true body rate), fx,fy,fz (true specific force)
 //   <name>_calibration.yaml the true channel model in the fusegraph-imu-calibration format
 //                           (imu_calibration.hpp), so imu_model can read the raw log.
+//   <name>_faults.csv       only with `faults:`: one row per row of <name>.csv — stamp (as
+//                           written), sample (its row in <name>_truth.csv), t (true time, s),
+//                           faults (mask: bit i = FaultType i acted on the row).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "fusegraph/params.hpp"
 #include "fusegraph/sim/calibration_session.hpp"
+#include "fusegraph/sim/faults.hpp"
 #include "fusegraph/sim/imu_synthesizer.hpp"
 #include "fusegraph/sim/walking.hpp"
 
@@ -58,6 +67,7 @@ struct Scenario {
   CalibrationSessionConfig session;
   ImuErrorConfig errors;
   ChannelModel channels = ChannelModel::seed4();
+  std::vector<FaultSpec> faults;  // applied to the written samples only
 };
 
 /// Reads a scenario from strict parameters; the caller runs p.check_all_used().
@@ -70,9 +80,13 @@ std::unique_ptr<Trajectory> make_trajectory(const Scenario& scenario);
 
 struct SimulationResult {
   std::string raw_path, truth_path, calibration_path;
-  std::int64_t samples = 0;
-  double duration = 0.0;               // s
-  double quasi_static_fraction = 0.0;  // of the samples
+  std::string faults_path;        // empty without faults
+  std::int64_t samples = 0;       // truth rows
+  std::int64_t rows_written = 0;  // raw rows (samples minus dropped ones)
+  std::int64_t faulted_rows = 0;  // raw rows a fault acted on
+  std::array<std::int64_t, kFaultTypeCount> fault_events{};  // per FaultType
+  double duration = 0.0;                                     // s
+  double quasi_static_fraction = 0.0;                        // of the samples
   double temperature_min = 0.0, temperature_max = 0.0;
 };
 
