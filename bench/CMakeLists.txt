@@ -36,3 +36,8 @@ endif()
 # pipeline (gravity_monitor + attitude_filter) through the graph.
 fusegraph_add_bench(attitude_bench SOURCES attitude_bench.cc
   LIBRARIES attitude_objects gravity_monitor_objects plugin_entry fusegraph_test_support)
+# Soak (issue 13 item 4): 10⁸ samples of configs/orientation.yaml's pipeline with random faults;
+# by hand only (minutes; --soak_samples=N or FUSEGRAPH_SOAK_SAMPLES for a shorter run).
+fusegraph_add_bench(soak_bench SOURCES soak_bench.cc
+  LIBRARIES attitude_objects gravity_monitor_objects plugin_entry fusegraph_test_support simulate
+    evaluate)
