@@ -9,10 +9,10 @@
 namespace fusegraph::ekf {
 
 namespace {
-bool usable_accel(const InputPort<3>& a) {
+bool usable_accel(const InputPort<3>& a, double accel_max) {
   if (!a.valid()) return false;
   const auto v = a.value();
-  return v.allFinite() && v.squaredNorm() > 0.0;
+  return v.allFinite() && v.squaredNorm() > 0.0 && v.cwiseAbs().maxCoeff() <= accel_max;
 }
 
 // The settings both models take, read under the same keys (docs are recorded once per key).
@@ -87,6 +87,16 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
                   "six_state: declare flag inputs gamma_theta, gamma_d (else both on)");
     six_ = std::make_unique<SixStateEkf>(s);
   }
+  // Sensor range (issue 13 item 1, as hybrid_filter's): one gyro sample of 1e154 rad/s was
+  // integrated, a finite but arbitrary rotation the accelerometer took tens of seconds to undo.
+  gyro_max_ = p.number("gyro_max", 35.0,
+                       "sensor range: a gyro reading beyond it (any axis) is a fault, held over "
+                       "like a missing one",
+                       Check::positive(), "rad/s");
+  accel_max_ = p.number("accel_max", 160.0,
+                        "sensor range: an accelerometer reading beyond it (any axis) gives no "
+                        "update",
+                        Check::positive(), "m/s²");
   max_gap_s_ = p.number("max_gap_s", 0.5,
                         "a longer gap between stamps is not integrated: roll and pitch are "
                         "re-initialised from the next accelerometer sample",
@@ -149,12 +159,13 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
   if (!SampleClock::accepted(tick_step)) return;
   const double dt = clock_.dt(), median = clock_.median_dt();
   const bool long_gap = tick_step == SampleClock::Step::kLongGap;
-  if (gyro_in_.valid() && gyro_in_.value().allFinite()) {
+  if (gyro_in_.valid() && gyro_in_.value().allFinite() &&
+      gyro_in_.value().cwiseAbs().maxCoeff() <= gyro_max_) {
     last_gyro_ = gyro_in_.value();
   } else {
     ++gyro_missing_;  // zero-order hold of the last good sample
   }
-  const bool accel_ok = usable_accel(accel_in_);
+  const bool accel_ok = usable_accel(accel_in_, accel_max_);
   if (!accel_ok) ++accel_missing_;
   const Eigen::Vector3d accel =
       accel_ok ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Zero();
@@ -188,8 +199,10 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
 }
 
 void ExtendedKalmanFilterNode::report(Report& r) const {
-  r.count("gyro_missing", gyro_missing_, "invalid/non-finite gyro: last good sample held");
-  r.count("accel_missing", accel_missing_, "invalid/non-finite/zero accelerometer: predict only");
+  r.count("gyro_missing", gyro_missing_,
+          "invalid/non-finite gyro or beyond gyro_max: last good sample held");
+  r.count("accel_missing", accel_missing_,
+          "invalid/non-finite/zero accelerometer or beyond accel_max: predict only");
   const std::int64_t clamps = six_state_ ? six_->pitch_clamps() : orientation_->pitch_clamps();
   const std::int64_t refused = six_state_ ? six_->refused() : orientation_->refused();
   r.count("pitch_clamped", clamps, "pitch held at ±89° (ALGORITHM §9)");

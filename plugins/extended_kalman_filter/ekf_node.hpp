@@ -26,10 +26,10 @@
 // per-sample noise σ is integrated as the density σ²·(median dt); repeated, backward or
 // non-finite stamps are skipped and counted; a gap above max_gap_s is not integrated and roll
 // and pitch are re-initialised from the next accelerometer sample.
-// Bad input: a gyro sample that is invalid or not finite is replaced by the last good one
-// (counted: gyro_missing); an accelerometer sample that is invalid, not finite or zero is a
-// missing measurement (counted: accel_missing; predict only). Pitch is held at |θ2| ≤ 89°
-// (counted: pitch_clamped). The outputs are never NaN.
+// Bad input: a gyro sample that is invalid, not finite or beyond gyro_max (the sensor range) is
+// replaced by the last good one (counted: gyro_missing); an accelerometer sample that is
+// invalid, not finite, zero or beyond accel_max is a missing measurement (counted: accel_missing;
+// predict only). Pitch is held at |θ2| ≤ 89° (counted: pitch_clamped). The outputs are never NaN.
 #pragma once
 
 #include <Eigen/Core>
@@ -61,7 +61,9 @@ class ExtendedKalmanFilterNode final : public Node {
   bool tilt_rate_input_ = false, switch_inputs_ = false;
   std::unique_ptr<OrientationEkf> orientation_;
   std::unique_ptr<SixStateEkf> six_;
-  double max_gap_s_ = 0.5;  // s
+  double max_gap_s_ = 0.5;    // s
+  double gyro_max_ = 35.0;    // rad/s, sensor range
+  double accel_max_ = 160.0;  // m/s²
   SampleClock clock_;
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
   std::int64_t gyro_missing_ = 0, accel_missing_ = 0;
