@@ -102,8 +102,15 @@ void AttitudeFilterNode::publish(double t, bool updated) {
   if (euler_out_.connected()) euler_out_.set(rotation::quaternion_to_euler(q), t);
   if (bias_out_.connected()) bias_out_.set(filter_.gyro_bias(), t);
   if (tilt_cov_out_.connected()) {
-    const Eigen::Matrix2d c = filter_.tilt_covariance();
-    tilt_cov_out_.set(Eigen::Vector4d(c(0, 0), c(0, 1), c(1, 0), c(1, 1)), t);
+    // Invalid until the first acquisition ends: P is zero then, which is no certainty (the
+    // tilt is the mean specific force's, not yet a filter estimate). The simulator's fault
+    // tests (tests/simulate/fault_recovery_test.cc) found the zero matrix written as valid.
+    if (filter_.acquired()) {
+      const Eigen::Matrix2d c = filter_.tilt_covariance();
+      tilt_cov_out_.set(Eigen::Vector4d(c(0, 0), c(0, 1), c(1, 0), c(1, 1)), t);
+    } else {
+      tilt_cov_out_.invalidate(t);
+    }
   }
   if (rest_out_.connected()) rest_out_.set(filter_.at_rest() ? 1.0 : 0.0, t);
   if (updated) {

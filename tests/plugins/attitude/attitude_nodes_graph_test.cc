@@ -81,7 +81,13 @@ TEST_F(AttitudeNodes, FilterNodeWritesWhatTheFilterComputesOnEveryPort) {
       worst = std::max(worst, std::abs(row[cb + i] - d.filter.gyro_bias()(i)));
     }
     const Eigen::Matrix2d c = d.filter.tilt_covariance();
-    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(row[cc + i] - c(i / 2, i % 2)));
+    for (int i = 0; i < 4; ++i) {
+      if (d.filter.acquired()) {
+        worst = std::max(worst, std::abs(row[cc + i] - c(i / 2, i % 2)));
+      } else {
+        EXPECT_TRUE(std::isnan(row[cc + i])) << "no covariance before the first acquisition";
+      }
+    }
     worst = std::max(worst, std::abs(row[cr] - (d.filter.at_rest() ? 1.0 : 0.0)));
     rest_rows += row[cr] == 1.0;
     const Eigen::Vector3d e = zyx_angles(d.filter.orientation_at_stamp());

@@ -135,7 +135,17 @@ inline GraphRun run_graph(const test_support::TempDir& dir, const std::string& s
     const auto& row = out.rows[i];
     if (!started && std::isnan(row[cq])) continue;  // before the first estimate: empty cells
     started = true;
-    for (const double v : row) g.all_finite = g.all_finite && std::isfinite(v);
+    for (int j = 0; j < static_cast<int>(row.size()); ++j) {
+      // The tilt covariance is invalid (empty) until the first acquisition ends.
+      if (j >= cc && j < cc + 4 && std::isnan(row[static_cast<std::size_t>(j)])) continue;
+      g.all_finite = g.all_finite && std::isfinite(row[static_cast<std::size_t>(j)]);
+    }
+    if (std::isnan(row[cc])) {
+      g.error.t.push_back(truth_rows[i].t);
+      g.error.error.push_back(inclination_error(row_quaternion(row, cq), truth_rows[i].truth));
+      g.q.push_back(row_quaternion(row, cq));
+      continue;
+    }
     Eigen::Matrix2d c;
     c << row[cc], row[cc + 1], row[cc + 2], row[cc + 3];
     // symmetric to rounding (a propagation-only step does not re-symmetrise P)
