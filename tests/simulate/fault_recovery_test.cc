@@ -1,0 +1,134 @@
+// Each fault of the simulator (faults.hpp) against each shipped orientation pipeline (issue 13
+// item 3): no non-finite value in a valid output, the covariance output symmetric positive
+// definite, and the error back under max(1°, the clean run's 95th percentile) within 5 s of the
+// fault's end (fault_recovery.hpp says exactly how that is scored). The truth is the simulator's.
+//
+// The recovery table of docs/RESULTS.md is this test's output:
+//   build/bin/fault_recovery_test --gtest_filter='*Table*'   (or scripts/fault_recovery_table)
+#include "fault_recovery.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <utility>
+
+namespace fusegraph::fault_test {
+namespace {
+
+// Every fault starts at 10 s of the 25 s walk; `end` is when the sensor reports sanely again.
+const std::vector<Fault>& faults() {
+  static const std::vector<Fault> f{
+      {"nan_row", "{type: nan, start: 10, duration: 0.5}", 10.0, 10.5},
+      {"nan_gyro_x", "{type: nan, start: 10, duration: 0.5, sensor: gyro, axis: x}", 10.0, 10.5},
+      {"dropout_1s", "{type: dropout, start: 10, duration: 1}", 10.0, 11.0},
+      {"stamp_jitter", "{type: stamp_jitter, start: 10, duration: 3, std: 0.002}", 10.0, 13.0},
+      // A clock step that stays: the stamps are regular again right after a forward step; after
+      // a backward one the rows are skipped until the stamps pass the last one delivered.
+      {"stamp_jump_fwd", "{type: stamp_jump, start: 10, jump: 0.5}", 10.0, 10.0},
+      {"stamp_jump_back", "{type: stamp_jump, start: 10, jump: -0.5}", 10.0, 10.5},
+      {"gyro_spike_1e154", "{type: gyro_spike, start: 10, magnitude: 1.0e154}", 10.0, 10.01},
+      {"gyro_spike_20", "{type: gyro_spike, start: 10, magnitude: 20, axis: all}", 10.0, 10.01},
+      {"accel_saturation", "{type: saturation, start: 10, duration: 3, range: 10}", 10.0, 13.0},
+      {"stuck_1s", "{type: stuck, start: 10, duration: 1}", 10.0, 11.0},
+      {"impact", "{type: impact, start: 10, duration: 0.03, accel_peak: 100, gyro_peak: 5}", 10.0,
+       10.03},
+  };
+  return f;
+}
+
+// (fault, estimator) pairs that do not recover within 5 s: measured, listed in docs/RESULTS.md
+// with the same reasons, and left out of the recovery assertion only (finiteness and the
+// covariance are still asserted for them). None is a small bug; each is how the filter's model
+// reads the faulted data, and changing that would change the tuned filters (docs/RESULTS.md).
+const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
+  static const std::map<std::pair<std::string, std::string>, const char*> k{
+      // A gyro fault inside the sensor range is a rotation the accelerometer has to undo; the
+      // attitude filter's tilt correction flows partly into its bias states (after the 20 rad/s
+      // spike its z bias reaches 0.087 rad/s against a true 0.001 within 10 s), so the error
+      // comes back (5.7° at 9 s after the spike, 9° after the stuck second, 2.3° after the
+      // impact's 5 rad/s pulse).
+      {{"gyro_spike_20", "orientation"}, "in-range gyro spike: the correction goes into the bias"},
+      {{"stuck_1s", "orientation"}, "the frozen rate is integrated for 1 s, then as above"},
+      {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, then as above"},
+      // A stuck sensor reads exactly as a rest with a biased gyro: the gravity monitor flags it
+      // quasi-static, one F2 update takes the frozen rate (0.3 rad/s, 6 σ of the prior) as the
+      // gyro bias, and the vector test then locks F3 out: the estimate turns at that rate.
+      {{"stuck_1s", "hybrid_robust"}, "stuck = rest with a biased gyro: the bias is learnt"},
+      // The EKF holds the last gyro sample over a missing one (README "Bad input"): 0.5 s of a
+      // walking rate held, or a rotation from a spike, stuck gyro or impact, which its constant
+      // gains undo in 5–10 s, part of it through the bias states.
+      {{"nan_row", "ekf"}, "0.5 s of the last gyro sample held (zero-order hold)"},
+      {{"nan_gyro_x", "ekf"}, "0.5 s of the last gyro sample held (zero-order hold)"},
+      {{"stamp_jump_back", "ekf"}, "6.0 s: the rotation of the skipped 0.5 s is lost"},
+      {{"gyro_spike_20", "ekf"}, "in-range gyro spike: a 20° rotation undone slowly"},
+      {{"stuck_1s", "ekf"}, "the frozen rate is integrated for 1 s"},
+      {{"impact", "ekf"}, "6.6 s: the 5 rad/s pulse is a 5° rotation"},
+  };
+  return k;
+}
+
+struct Row {
+  std::string fault, estimator;
+  Recovery rec;
+  Run run;
+};
+
+std::vector<Row> measure_all() {
+  test_support::TempDir dir("fusegraph_fault_recovery");
+  std::vector<Row> rows;
+  for (const Estimator& e : estimators()) {
+    const Run clean = run(dir, e, nullptr);
+    EXPECT_EQ(clean.non_finite, 0) << e.name;
+    for (const Fault& f : faults()) {
+      Row r{f.name, e.name, {}, run(dir, e, &f)};
+      r.rec = recovery(r.run, clean, f);
+      // FUSEGRAPH_FAULT_TRACE=fault:estimator prints that run's error next to the clean one's.
+      const char* trace = std::getenv("FUSEGRAPH_FAULT_TRACE");
+      if (trace != nullptr && r.fault + ":" + r.estimator == trace) {
+        for (std::size_t k = 0; k < clean.t.size(); k += 10) {
+          std::printf("%6.2f %8.3f %8.3f\n", clean.t[k], clean.error[k] / kDeg,
+                      r.run.error[k] / kDeg);
+        }
+      }
+      rows.push_back(std::move(r));
+    }
+  }
+  return rows;
+}
+
+TEST(FaultRecovery, TableOfEveryFaultAndEstimator) {
+  const std::vector<Row> rows = measure_all();
+  std::printf(
+      "\n| fault | estimator | recovered (≤ 5 s) | time to recover (s) | threshold (°) | max error "
+      "to 5 s after (°) | max error 5–10 s after (°) | valid rows | min λ/λmax of P |\n"
+      "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  for (const Row& r : rows) {
+    std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %lld/%lld | %.1e |\n",
+                r.fault.c_str(), r.estimator.c_str(), r.rec.recovered() ? "yes" : "**no**",
+                r.rec.time, r.rec.threshold / kDeg, r.rec.peak / kDeg, r.rec.after / kDeg,
+                static_cast<long long>(r.run.valid), static_cast<long long>(r.run.rows),
+                r.run.worst_lambda);
+  }
+  std::printf("\nWhy (the cases left out of the recovery assertion, known_slow()):\n\n");
+  for (const auto& [key, why] : known_slow()) {
+    std::printf("- %s × %s: %s\n", key.first.c_str(), key.second.c_str(), why);
+  }
+  std::fflush(stdout);
+  for (const Row& r : rows) {
+    SCOPED_TRACE(r.fault + " × " + r.estimator);
+    EXPECT_EQ(r.run.non_finite, 0) << r.run.summary;
+    EXPECT_GT(r.run.valid, r.run.rows * 8 / 10);
+    EXPECT_GT(r.run.covariances, 0);
+    EXPECT_EQ(r.run.bad_covariances, 0) << "worst λ_min/λ_max " << r.run.worst_lambda;
+    if (known_slow().count({r.fault, r.estimator}) == 0) {
+      EXPECT_TRUE(r.rec.recovered())
+          << "over the bound " << r.rec.time << " s after the end; " << r.run.summary;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fusegraph::fault_test
