@@ -9,10 +9,12 @@
 // FaultInjector over the whole run. The source hands rows to the graph as csv_source does: a
 // reading with a NaN is `valid = false`, a row whose stamp does not increase is skipped and
 // counted in Tick::dropped.
-// Every 1/20 of the run it prints samples/s of the slice, resident memory (VmRSS) and its peak
+// Every 1/20 of the run it prints samples/s of the slice (wall clock, and per CPU second of
+// this process: the machine is shared), resident memory (VmRSS) and its peak
 // (VmHWM), the non-finite count of the valid outputs (must stay 0) and the inclination error
 // (BROAD metric, framework/evaluate) of the slice. Figures: docs/PERFORMANCE.md "Soak".
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -222,6 +224,13 @@ std::string pipeline(long samples) {
          "  - imu.truth -> out.truth\n";
 }
 
+// CPU seconds of this process (the machine is shared: wall-clock rates follow the neighbours).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // kB of a /proc/self/status line ("VmRSS", "VmHWM").
 long proc_kb(const char* key) {
   std::ifstream f("/proc/self/status");
@@ -244,10 +253,12 @@ void BM_Soak(benchmark::State& state) {
     const long rss_start = proc_kb("VmRSS"), hwm_start = proc_kb("VmHWM");
     std::printf("soak: %ld samples at %g Hz; VmRSS %ld kB, VmHWM %ld kB after start\n", samples,
                 kRate, rss_start, hwm_start);
-    std::printf("%5s %12s %9s %12s %9s %9s %9s %10s %10s %9s\n", "slice", "generated", "time_s",
-                "samples/s", "rss_kB", "hwm_kB", "nonfinite", "incl_rms", "incl_max", "invalid");
+    std::printf("%5s %12s %9s %12s %12s %9s %9s %9s %10s %10s %9s\n", "slice", "generated",
+                "time_s", "samples/s", "per_cpu_s", "rss_kB", "hwm_kB", "nonfinite", "incl_rms",
+                "incl_max", "invalid");
     const auto t0 = std::chrono::steady_clock::now();
     auto t_slice = t0;
+    double cpu_slice = cpu_seconds();
     std::int64_t slice_start = 0;
     int n = 0;
     bool more = true;
@@ -257,10 +268,12 @@ void BM_Soak(benchmark::State& state) {
         const auto now = std::chrono::steady_clock::now();
         const double dt = std::chrono::duration<double>(now - t_slice).count();
         const double el = std::chrono::duration<double>(now - t0).count();
-        std::printf("%5d %12lld %9.1f %12.0f %9ld %9ld %9lld %9.3f° %9.2f° %9lld\n", n++,
-                    static_cast<long long>(g_count.generated), el,
-                    static_cast<double>(g_count.generated - slice_start) / dt, proc_kb("VmRSS"),
-                    proc_kb("VmHWM"), static_cast<long long>(g_count.non_finite),
+        const double cpu = cpu_seconds();
+        const auto in_slice = static_cast<double>(g_count.generated - slice_start);
+        std::printf("%5d %12lld %9.1f %12.0f %12.0f %9ld %9ld %9lld %9.3f° %9.2f° %9lld\n", n++,
+                    static_cast<long long>(g_count.generated), el, in_slice / dt,
+                    in_slice / (cpu - cpu_slice), proc_kb("VmRSS"), proc_kb("VmHWM"),
+                    static_cast<long long>(g_count.non_finite),
                     g_count.inclination.rms() * 57.29577951308232,
                     g_count.inclination.max_abs() * 57.29577951308232,
                     static_cast<long long>(g_count.invalid_outputs));
@@ -268,6 +281,7 @@ void BM_Soak(benchmark::State& state) {
         g_count.inclination = eval::RunningRms{};
         slice_start = g_count.generated;
         t_slice = now;
+        cpu_slice = cpu;
       }
     }
     g.finish();
