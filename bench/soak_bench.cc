@@ -8,7 +8,7 @@
 // a new walk (its own seed, so the truth jumps at a segment boundary: one more fault), with one
 // FaultInjector over the whole run. The source hands rows to the graph as csv_source does: a
 // reading with a NaN is `valid = false`, a row whose stamp does not increase is skipped and
-// counted in Tick::dropped.
+// counted in Tick::dropped (DESIGN "Time and scheduling": never integrated over).
 // Every 1/20 of the run it prints samples/s of the slice (wall clock, and per CPU second of
 // this process: the machine is shared), resident memory (VmRSS) and its peak
 // (VmHWM), the non-finite count of the valid outputs (must stay 0) and the inclination error

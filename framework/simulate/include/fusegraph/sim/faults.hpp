@@ -1,4 +1,7 @@
-// Sensor faults injected into the written IMU samples of a simulation (issue 13 item 3). The
+// Sensor faults injected into the written IMU samples of a simulation (issue 13 item 3), on top
+// of the synthetic generator of ALGORITHM §8.1 (its heel strikes and bias jumps are motion and
+// sensor model; these are failures of the sensor and its clock, which DESIGN "Time and
+// scheduling" says every node must survive: gaps, repeated and backward stamps). The
 // ground truth is never touched: a fault changes what the sensor reports (its readings and
 // stamps, or whether a row is written at all), not the motion.
 //
