@@ -243,6 +243,19 @@ TEST(SimFaults, FilesKeepTheTruthAndMapEveryWrittenRowToIt) {
   EXPECT_EQ(rows, rf.rows_written);
 }
 
+TEST(SimFaults, ShippedFaultyWalkHasEveryType) {
+  const Scenario s = load_scenario(testing::source_file("configs/scenarios/faulty_walk.yaml"));
+  std::array<int, kFaultTypeCount> count{};
+  for (const FaultSpec& f : s.faults) {
+    ++count[static_cast<std::size_t>(f.type)];
+    EXPECT_TRUE(f.random() || f.start < s.walking.duration);
+  }
+  for (int t = 0; t < kFaultTypeCount; ++t) {
+    EXPECT_GT(count[static_cast<std::size_t>(t)], 0) << fault_type_name(static_cast<FaultType>(t));
+  }
+  EXPECT_EQ(s.channels.layout, "triad");  // what configs/orientation.yaml reads
+}
+
 TEST(SimFaults, BadFaultEntriesNameFileLineAndKey) {
   TempDir dir("faults_bad");
   const std::string path = dir.file("bad.yaml");
