@@ -6,6 +6,7 @@ option(FUSEGRAPH_BUILD_INTEGRATION_TESTS "Build the integration tests (tests/int
 option(FUSEGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FUSEGRAPH_BUILD_CALIBRATION "Build the Ceres calibration library and subcommand" ON)
 option(FUSEGRAPH_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FUSEGRAPH_FUZZ "Also build the libFuzzer harnesses of tests/fuzz (clang; implies FUSEGRAPH_SANITIZE)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,10 +37,21 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # GCC 12 reports a false -Wrestrict inside libstdc++'s `"literal" + std::string` (GCC PR 105329).
   list(APPEND FUSEGRAPH_WARNINGS -Wno-restrict)
 endif()
+if(FUSEGRAPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FUSEGRAPH_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  set(FUSEGRAPH_SANITIZE ON CACHE BOOL "" FORCE)
+  # Coverage counters in every library and plugin, so that libFuzzer sees the paths its inputs
+  # open; only the harnesses link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(FUSEGRAPH_SANITIZE)
-  # ASan's instrumentation makes GCC 12 report false -Wmaybe-uninitialized inside libstdc++
-  # (std::function in <regex>); the Release build keeps the warning as an error.
-  list(APPEND FUSEGRAPH_WARNINGS -Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # ASan's instrumentation makes GCC 12 report false -Wmaybe-uninitialized inside libstdc++
+    # (std::function in <regex>); the Release build keeps the warning as an error.
+    list(APPEND FUSEGRAPH_WARNINGS -Wno-maybe-uninitialized)
+  endif()
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

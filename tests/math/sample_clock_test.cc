@@ -306,7 +306,7 @@ TEST(SampleClock, ResetForgetsEverything) {
 TEST(SampleClock, RejectsBadBounds) {
   EXPECT_THROW(SampleClock(0.0), std::invalid_argument);
   EXPECT_THROW(SampleClock(-1.0), std::invalid_argument);
-  EXPECT_THROW(SampleClock(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(SampleClock{std::numeric_limits<double>::infinity()}, std::invalid_argument);
   EXPECT_THROW(SampleClock(1.0, 1.0), std::invalid_argument);
   EXPECT_THROW(SampleClock(1.0, std::nan("")), std::invalid_argument);
   EXPECT_NO_THROW(SampleClock(1.0, 2.0));
