@@ -29,7 +29,8 @@ struct Reading {
   bool operator==(const Reading& o) const {
     return header == o.header && lines == o.lines && skipped == o.skipped && error == o.error &&
            values.size() == o.values.size() &&
-           std::memcmp(values.data(), o.values.data(), values.size() * sizeof(double)) == 0;
+           (values.empty() ||
+            std::memcmp(values.data(), o.values.data(), values.size() * sizeof(double)) == 0);
   }
 };
 

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   std::vector<fs::path> inputs;
   for (int i = 1; i < argc; ++i) {
-    const fs::path arg(argv[i]);
+    // Absolute: the harnesses change the current folder to their sandbox.
+    const fs::path arg = fs::absolute(argv[i]);
     if (fs::is_directory(arg)) {
       // Recursively, as libFuzzer reads a corpus folder; dot files (.keep) are not inputs.
       for (const auto& entry : fs::recursive_directory_iterator(arg)) {
