@@ -8,6 +8,12 @@
 # of issue 3). No sample rate to set: every node takes its time from the stamps (jitter, drops
 # and gaps included; window_s is the FOAW window cap as a duration).
 # Makes its input (from the repository root): fusegraph simulate configs/scenarios/example_walk.yaml --out out/demo
+# Fault guards (issue 13 item 3; plugin READMEs): the monitor's stuck_s takes 0.1 s of
+# bit-identical readings as a frozen sensor (not quasi-static, its end re-acquires), and F2 refuses
+# an update with NIS over χ²₂'s 1e-4 tail (18.4) or a bias beyond 5 °/s (0.0873 rad/s). Without
+# them a stuck second was learnt as a 0.38 rad/s bias and the estimate turned for the rest of the
+# run. On BROAD they lower six trials (27: 3.05° → 2.94°) and change no other (mean 2.058° →
+# 2.050°).
 nodes:
   imu:
     type: csv_source
@@ -19,11 +25,12 @@ nodes:
   monitor:
     type: gravity_monitor
     params: {init_from_rest_s: 1.0, sigma_qs: 0.1, kappa: 3.0, debounce_s: 0.05,
-             gyro_gate: 1.5, vector_test: true}
+             gyro_gate: 1.5, vector_test: true, stuck_s: 0.1}
   hybrid:
     type: hybrid_filter
     params: {init_from_rest_s: 1.0, propagation: exact, drift_state: body_bias,
-             forgetting: none, window_s: 0.5, fit: best}
+             forgetting: none, window_s: 0.5, fit: best,
+             drift_nis_max: 18.4, drift_bias_max: 0.0873}
   out:
     type: csv_sink
     params:

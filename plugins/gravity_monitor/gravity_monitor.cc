@@ -26,6 +26,10 @@ void GravityMonitor::reset() {
   lockouts_ = 0;
   rest_ = RestDetector(config_.rest);
   rest_reseeds_ = 0;
+  have_last_ = false;
+  repeat_run_ = 0.0;
+  stuck_ = false;
+  stuck_runs_ = 0;
 }
 
 void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm, double sigma_gyro) {
@@ -102,6 +106,23 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
                                                  double median_dt, bool long_gap) {
   out_.gamma_f = true;
   out_.mahalanobis = 0.0;
+  bool frozen = false;
+  if (config_.stuck_s > 0.0 && gyro != nullptr) {
+    // A frozen sensor repeats every channel exactly (see the header); its end is a long gap.
+    const bool same = have_last_ && accel == last_accel_ && *gyro == last_gyro_;
+    repeat_run_ = same ? repeat_run_ + dt : 0.0;
+    if (same && repeat_run_ >= config_.stuck_s - 0.5 * median_dt) {
+      if (!stuck_) ++stuck_runs_;
+      stuck_ = true;
+      frozen = true;
+    } else if (!same && stuck_) {
+      stuck_ = false;
+      long_gap = true;
+    }
+    last_accel_ = accel;
+    last_gyro_ = *gyro;
+    have_last_ = true;
+  }
   if (long_gap) {  // re-acquisition: QRI must be earned again, û re-seeded by the next accept
     run_ = 0.0;
     u_seeded_ = false;
@@ -115,6 +136,8 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
   const bool gyro_ok = gyro != nullptr && gyro->allFinite();
   if (!accel.allFinite()) {
     ++missing_;
+    out_.innovation = 0.0;
+  } else if (frozen) {  // no evidence of anything: raw = 0, ĝ and û left alone
     out_.innovation = 0.0;
   } else {
     const double e = accel.norm() - g_hat_;

@@ -35,6 +35,12 @@
 //    Why: false accepts in long motion can walk ĝ off by a metre per second squared (BROAD
 //    trial 25: ĝ 9.85 → 8.44 m/s² in 100 s of hand-held tapping), after which the norm test
 //    rejects even true rest forever. The gyro at rest is the evidence that needs no ĝ.
+//  - stuck sensor (issue 13 item 3; `stuck_s`, 0 = off): a real sensor's noise never repeats
+//    every accelerometer and gyro channel bit for bit over many samples (BROAD: runs of at most 5
+//    repeated samples, 17 ms). Once the readings have been identical for `stuck_s`, the sensor is
+//    taken as frozen: raw = 0 (a frozen reading looks like rest with a biased gyro), and when it
+//    reports again the samples are handled as after a long gap (û re-seeded, QRI re-earned):
+//    û was propagated with the frozen rate meanwhile and would lock the vector test out.
 // Missing input (non-finite accel): counted, F1 predicts only, raw = 0 (QRI drops).
 //
 // Invariants: P_g > 0 and finite; û unit; outputs always finite. No allocation in step().
@@ -68,6 +74,7 @@ struct GravityMonitorConfig {
   double sigma_reacquire = 0.2;     // m/s²
   bool rest_reseed = true;          // rest overrides the tests and re-seeds ĝ, û
   RestDetectorParams rest;          // VQF's thresholds: 2 °/s, 0.5 m/s², 1.5 s
+  double stuck_s = 0.0;             // s of bit-identical readings taken as a frozen sensor; 0 = off
 
   /// §5.3 as the seed has it: the norm test and the debounce, no gyro gate, vector test or rest.
   static GravityMonitorConfig seed() {
@@ -116,6 +123,8 @@ class GravityMonitor {
   std::int64_t reacquisitions() const { return reacquisitions_; }
   std::int64_t lockouts() const { return lockouts_; }
   std::int64_t rest_reseeds() const { return rest_reseeds_; }
+  /// Runs of identical readings that lasted stuck_s (frozen sensor).
+  std::int64_t stuck_runs() const { return stuck_runs_; }
 
  private:
   bool vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro, double g_pred, double dt,
@@ -140,6 +149,11 @@ class GravityMonitor {
   std::int64_t lockouts_ = 0;
   RestDetector rest_;
   std::int64_t rest_reseeds_ = 0;
+  Eigen::Vector3d last_accel_ = Eigen::Vector3d::Zero(), last_gyro_ = Eigen::Vector3d::Zero();
+  bool have_last_ = false;
+  double repeat_run_ = 0.0;  // s covered by identical readings
+  bool stuck_ = false;
+  std::int64_t stuck_runs_ = 0;
 };
 
 }  // namespace fusegraph::hybrid

@@ -42,6 +42,10 @@ void GravityMonitorNode::configure(const Params& p, Ports& ports) {
                           "gyro noise per sample at the recording's rate (vector test; integrated "
                           "as the density σ²·(median dt))",
                           Check::positive(), "rad/s");
+  c.stuck_s = p.number("stuck_s", c.stuck_s,
+                       "readings bit-identical (every channel) this long are a frozen sensor: "
+                       "not quasi-static, and its end is handled as a long gap (0 = off)",
+                       Check::nonnegative(), "s");
   c.lockout_s =
       p.number("lockout_s", c.lockout_s, "vector-test lock-out guard", Check::positive(), "s");
   c.lockout_omega = p.number("lockout_omega", c.lockout_omega, "‖ω‖ under which the guard counts",
@@ -189,6 +193,9 @@ void GravityMonitorNode::report(Report& r) const {
   if (rest_windows_rejected_ > 0) {
     r.count("start-up windows that were not rest", rest_windows_rejected_,
             rest_not_found_ ? "no rest found: the configured ĝ and noise kept" : "skipped");
+  }
+  if (monitor_.stuck_runs() > 0) {
+    r.count("frozen-sensor runs (stuck_s)", monitor_.stuck_runs(), "not quasi-static; re-acquired");
   }
   if (monitor_.rest_reseeds() > 0) {
     r.count("rest re-seeds of ĝ", monitor_.rest_reseeds(), "the norm test rejected a rest");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fusegraph::hybrid {
 
@@ -19,6 +20,9 @@ void DriftFilter::reset() {
   nis_ = 0.0;
   ok_ = true;
   refused_ = 0;
+  consistency_refused_ = 0;
+  reinflations_ = 0;
+  first_refusal_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 void DriftFilter::set_initial(const Eigen::Vector3d& body_bias, const Matrix23& e12) {
@@ -60,7 +64,9 @@ void DriftFilter::predict(bool gamma_f, bool qri, double dt) {
 }
 
 bool DriftFilter::update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d,
-                         const Matrix23& e12) {
+                         const Matrix23& e12, double stamp) {
+  const Eigen::Vector3d x_prior = x_;
+  const Eigen::Matrix3d p_prior = p_;
   if (config_.state == DriftState::kEulerRate) {
     Eigen::Vector2d x = x_.head<2>();
     Eigen::Matrix2d p = p_.topLeftCorner<2, 2>();
@@ -86,6 +92,27 @@ bool DriftFilter::update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d,
   if (!ok_) {
     ++refused_;
     nis_ = 0.0;
+    return ok_;
+  }
+  // Consistency guard (see the header): an innovation far outside S, or a bias no MEMS gyro has.
+  const bool consistent =
+      !(nis_ > config_.nis_max) && !(x_.head(dimension()).cwiseAbs().maxCoeff() > config_.bias_max);
+  if (consistent) {
+    first_refusal_ = std::numeric_limits<double>::quiet_NaN();
+    return ok_;
+  }
+  x_ = x_prior;
+  p_ = p_prior;
+  gain_.setZero();
+  ok_ = false;
+  ++consistency_refused_;
+  if (std::isnan(first_refusal_)) first_refusal_ = stamp;
+  if (stamp - first_refusal_ >= config_.reinflate_s) {
+    // Refused for so long that the state, not the data, is what is inconsistent: re-learn.
+    p_ = config_.p0 * Eigen::Matrix3d::Identity();
+    if (config_.state == DriftState::kEulerRate) p_(2, 2) = 0.0;
+    first_refusal_ = std::numeric_limits<double>::quiet_NaN();
+    ++reinflations_;
   }
   return ok_;
 }

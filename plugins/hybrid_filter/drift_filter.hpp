@@ -15,7 +15,16 @@
 // Bounded inflation (ALGORITHM §13.5): the forgetting term never raises a diagonal entry of P
 // above `p_max` (∞ = unbounded, the seed).
 // Update (§4.1, Joseph form, LDLT) only when γ_d = 1: the caller calls update(); otherwise P⁻
-// stays. Invariants: P symmetric positive definite (kalman.hpp refuses updates that would break
+// stays.
+// Consistency guard (issue 13 item 3; off by default, the seed has none): an update is refused
+// when its NIS yᵀS⁻¹y exceeds `nis_max` (a χ²₂ quantile: the innovation is wildly inconsistent
+// with P⁻ + R_d, e.g. a stuck sensor read as rest with a biased gyro), or when it would take a
+// state component beyond `bias_max` (a MEMS gyro bias is bounded, cf. the attitude plugin's
+// 5 °/s). Such refusals are counted apart (consistency_refused()). When every update for
+// `reinflate_s` seconds (from the first refusal on, no accepted update between) has been refused
+// that way, the state is taken as inconsistent rather than the data: P is re-inflated to p0·I so
+// that the next update can re-learn the bias (counted, reinflations()).
+// Invariants: P symmetric positive definite (kalman.hpp refuses updates that would break
 // it).
 #pragma once
 
@@ -35,10 +44,13 @@ struct DriftFilterConfig {
   DriftState state = DriftState::kEulerRate;
   double q_d = 1e-8;  // drift random walk, (rad/s)²/s
   Forgetting forgetting = Forgetting::kSeed;
-  double sigma_f = 0.05;                                   // kSeed: Q_F = σ_f² I, rad/s
-  double mild_factor = 100.0;                              // kMild: q_dyn = mild_factor·q_d
-  double p_max = std::numeric_limits<double>::infinity();  // bound on inflation, (rad/s)²
-  double p0 = 0.05 * 0.05;                                 // P_d,0 = p0·I, (rad/s)²
+  double sigma_f = 0.05;                                      // kSeed: Q_F = σ_f² I, rad/s
+  double mild_factor = 100.0;                                 // kMild: q_dyn = mild_factor·q_d
+  double p_max = std::numeric_limits<double>::infinity();     // bound on inflation, (rad/s)²
+  double p0 = 0.05 * 0.05;                                    // P_d,0 = p0·I, (rad/s)²
+  double nis_max = std::numeric_limits<double>::infinity();   // refuse NIS above this (χ²₂)
+  double bias_max = std::numeric_limits<double>::infinity();  // rad/s: refuse |x_i| beyond
+  double reinflate_s = 2.0;  // s of nothing but guard refusals before P = p0·I again
 };
 
 class DriftFilter {
@@ -60,7 +72,9 @@ class DriftFilter {
   void predict(bool gamma_f, bool qri, double dt);
   /// y_d = H x + v_d, v_d ~ N(0, R_d), H = I (kEulerRate) or E_12 (kBodyBias). Returns false if
   /// the update was refused (R_d not SPD or non-finite numbers); the state then stays predicted.
-  bool update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d, const Matrix23& e12);
+  /// `stamp` (s) times the consistency guard's re-inflation.
+  bool update(const Eigen::Vector2d& y_d, const Eigen::Matrix2d& r_d, const Matrix23& e12,
+              double stamp = 0.0);
   /// No measurement this step (γ_d = 0).
   void skip() { nis_ = 0.0; }
 
@@ -103,6 +117,9 @@ class DriftFilter {
   const Eigen::Matrix<double, 3, 2>& gain() const { return gain_; }
   bool last_update_ok() const { return ok_; }
   std::int64_t refused() const { return refused_; }
+  /// Updates refused by the consistency guard (NIS over nis_max, or beyond bias_max).
+  std::int64_t consistency_refused() const { return consistency_refused_; }
+  std::int64_t reinflations() const { return reinflations_; }
 
  private:
   DriftFilterConfig config_;
@@ -117,6 +134,8 @@ class DriftFilter {
   double nis_ = 0.0;
   bool ok_ = true;
   std::int64_t refused_ = 0;
+  std::int64_t consistency_refused_ = 0, reinflations_ = 0;
+  double first_refusal_ = std::numeric_limits<double>::quiet_NaN();  // stamp; NaN: none pending
 };
 
 }  // namespace fusegraph::hybrid

@@ -98,6 +98,22 @@ void HybridFilterNode::configure(const Params& p, Ports& ports) {
   c.drift.p_max = p_max > 0.0 ? p_max : std::numeric_limits<double>::infinity();
   const double sd0 = p.number("sigma_drift0", 0.05, "initial P_d std", Check::positive(), "rad/s");
   c.drift.p0 = sd0 * sd0;
+  const double nis_max = p.number(
+      "drift_nis_max", 0.0,
+      "F2 consistency guard: refuse an update whose NIS exceeds this (a χ²₂ quantile, e.g. 18.4 "
+      "= 1e-4 tail; 0 = off, the seed)",
+      Check::nonnegative());
+  c.drift.nis_max = nis_max > 0.0 ? nis_max : std::numeric_limits<double>::infinity();
+  const double bias_max = p.number(
+      "drift_bias_max", 0.0,
+      "F2 consistency guard: refuse an update that takes a drift/bias component beyond this (a "
+      "MEMS gyro bias is bounded; 0 = off)",
+      Check::nonnegative(), "rad/s");
+  c.drift.bias_max = bias_max > 0.0 ? bias_max : std::numeric_limits<double>::infinity();
+  c.drift.reinflate_s = p.number(
+      "drift_reinflate_s", c.drift.reinflate_s,
+      "F2 consistency guard: after this long with every update refused by it, P_d = P_d,0 again",
+      Check::positive(), "s");
   c.drift_measurement = p.text("drift_measurement", "window",
                                "window (slope_n(φ_g − θ_a), §5.4) or seed (E_12 ω − θ̇_aw)",
                                {"window", "seed"}) == "window"
@@ -270,6 +286,15 @@ void HybridFilterNode::report(Report& r) const {
   const std::int64_t refused =
       estimator_.angle_filter().refused() + estimator_.drift_filter().refused();
   if (refused > 0) r.count("updates refused (S not SPD / non-finite)", refused);
+  const DriftFilter& f2 = estimator_.drift_filter();
+  if (f2.consistency_refused() > 0) {
+    r.count("F2 updates refused as inconsistent", f2.consistency_refused(),
+            "NIS over drift_nis_max or a bias beyond drift_bias_max");
+  }
+  if (f2.reinflations() > 0) {
+    r.count("F2 covariance re-inflations", f2.reinflations(),
+            "drift_reinflate_s of refusals: P_d = P_d,0");
+  }
 }
 
 }  // namespace fusegraph::hybrid

@@ -300,7 +300,8 @@ const HybridOutput& HybridOrientationEstimator::step(const HybridInput& in) {
           config_.drift_measurement == DriftMeasurement::kWindow
               ? window_slope(e_ring_, stamp_ring_, n, config_.fit, median_dt_)
               : Eigen::Vector2d(e.topRows<2>() * in.gyro - rate);
-      drift_.update(y_d, drift_measurement_covariance(n, tilt_jacobian(), e), e.topRows<2>());
+      drift_.update(y_d, drift_measurement_covariance(n, tilt_jacobian(), e), e.topRows<2>(),
+                    clock_.stamp());
     } else {
       drift_.skip();
     }

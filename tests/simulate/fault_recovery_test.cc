@@ -53,10 +53,6 @@ const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
       {{"gyro_spike_20", "orientation"}, "in-range gyro spike: the correction goes into the bias"},
       {{"stuck_1s", "orientation"}, "the frozen rate is integrated for 1 s, then as above"},
       {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, then as above"},
-      // A stuck sensor reads exactly as a rest with a biased gyro: the gravity monitor flags it
-      // quasi-static, one F2 update takes the frozen rate (0.3 rad/s, 6 σ of the prior) as the
-      // gyro bias, and the vector test then locks F3 out: the estimate turns at that rate.
-      {{"stuck_1s", "hybrid_robust"}, "stuck = rest with a biased gyro: the bias is learnt"},
       // The EKF holds the last gyro sample over a missing one (README "Bad input"): 0.5 s of a
       // walking rate held, or a rotation from a spike, stuck gyro or impact, which its constant
       // gains undo in 5–10 s, part of it through the bias states.

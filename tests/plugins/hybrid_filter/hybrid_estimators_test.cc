@@ -178,6 +178,89 @@ TEST(GravityMonitor, GyroGateIsOffWithoutAGyro) {
   EXPECT_FALSE(f1.step(a, &nan_gyro, kT, kT).raw);
 }
 
+// Issue 13 item 3: a frozen sensor (every channel repeated bit for bit) reads as rest with a
+// biased gyro. With stuck_s, it is not quasi-static once frozen that long, and the first fresh
+// reading re-acquires: û is re-seeded instead of locking the vector test out for lockout_s.
+TEST(GravityMonitor, FrozenSensorIsNotQuasiStaticAndItsEndReacquires) {
+  auto c = monitor_config(1);
+  c.gyro_gate = 1.5;
+  c.vector_test = true;
+  c.stuck_s = 20 * kT;
+  GravityMonitor f1(c);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 0.01);
+  const auto noisy = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(v.x() + n(rng), v.y() + n(rng), v.z() + n(rng));
+  };
+  const Eigen::Vector3d g(0, 0, 9.80665);
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 100; ++k) {
+    w = noisy(Eigen::Vector3d::Zero()) * 0.1;
+    f1.step(noisy(g), &w, kT, kT);
+  }
+  EXPECT_TRUE(f1.output().raw);
+  // Frozen for 1 s with a 0.3 rad/s reading: û turns by 0.3 rad meanwhile.
+  const Eigen::Vector3d frozen_a = noisy(g), frozen_w(0.3, 0.0, 0.0);
+  int raw_after_stuck_s = 0;
+  for (int k = 0; k < 200; ++k) {
+    const bool raw = f1.step(frozen_a, &frozen_w, kT, kT).raw;
+    if (k > 21) raw_after_stuck_s += raw;
+  }
+  EXPECT_EQ(raw_after_stuck_s, 0);
+  EXPECT_EQ(f1.stuck_runs(), 1);
+  // Fresh readings again, level: accepted within the debounce (û re-seeded, no lock-out).
+  int raw = 0;
+  for (int k = 0; k < 20; ++k) {
+    w = noisy(Eigen::Vector3d::Zero()) * 0.1;
+    raw += f1.step(noisy(g), &w, kT, kT).raw;
+  }
+  EXPECT_GE(raw, 18);
+  EXPECT_EQ(f1.lockouts(), 0);
+  EXPECT_EQ(GravityMonitorConfig{}.stuck_s, 0.0);  // off by default
+}
+
+// Issue 13 item 3: the F2 consistency guard refuses an update with NIS over nis_max or a bias
+// beyond bias_max (state and P left predicted), and after reinflate_s of nothing but such
+// refusals re-inflates P to p0.
+TEST(DriftFilter, ConsistencyGuardRefusesWildUpdatesAndReinflates) {
+  DriftFilterConfig c;
+  c.state = DriftState::kBodyBias;
+  c.forgetting = Forgetting::kNone;
+  c.p0 = 1e-3 * 1e-3;
+  c.nis_max = 18.4;
+  c.bias_max = 0.0873;
+  c.reinflate_s = 2.0;
+  DriftFilter f2(c);
+  const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * 1e-6;
+  const DriftFilter::Matrix23 e12 = Eigen::Matrix<double, 2, 3>::Identity();
+  // Consistent: accepted, as without the guard.
+  f2.predict(true, true, kT);
+  EXPECT_TRUE(f2.update(Eigen::Vector2d(1e-3, -1e-3), r, e12, 0.0));
+  const Eigen::Vector3d x = f2.state();
+  const Eigen::Matrix3d p = f2.covariance();
+  // A frozen 0.3 rad/s rate: NIS ≈ 0.09 / 2e-6 ≫ 18.4 — refused, state and P unchanged.
+  EXPECT_FALSE(f2.update(Eigen::Vector2d(0.3, 0.0), r, e12, 1.0));
+  EXPECT_GT(f2.nis(), 1e4);
+  EXPECT_TRUE(f2.state().isApprox(x));
+  EXPECT_TRUE(f2.covariance().isApprox(p));
+  EXPECT_EQ(f2.consistency_refused(), 1);
+  EXPECT_EQ(f2.refused(), 0);  // not counted as a numerical refusal
+  // Still refused 1.9 s later; at 2 s of nothing but refusals P is re-inflated to p0.
+  EXPECT_FALSE(f2.update(Eigen::Vector2d(0.3, 0.0), r, e12, 2.9));
+  EXPECT_EQ(f2.reinflations(), 0);
+  EXPECT_FALSE(f2.update(Eigen::Vector2d(0.3, 0.0), r, e12, 3.0));
+  EXPECT_EQ(f2.reinflations(), 1);
+  EXPECT_DOUBLE_EQ(f2.covariance()(0, 0), c.p0);
+  // A bias beyond bias_max is refused even when the NIS allows it (wide P).
+  DriftFilterConfig wide = c;
+  wide.p0 = 1.0;
+  DriftFilter g2(wide);
+  EXPECT_FALSE(g2.update(Eigen::Vector2d(0.3, 0.0), r, e12, 0.0));
+  EXPECT_LT(g2.nis(), 18.4);
+  EXPECT_TRUE(g2.update(Eigen::Vector2d(0.05, 0.0), r, e12, 0.1));
+  EXPECT_NEAR(g2.state()(0), 0.05, 1e-5);
+}
+
 TEST(DriftFilter, SeedForgettingDrivesGainToIdentity) {
   DriftFilterConfig c;
   c.sigma_f = 0.05;
