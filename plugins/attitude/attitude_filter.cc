@@ -32,7 +32,9 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
 
 void AttitudeFilter::reset() {
   clear_state();
-  reacquisitions_ = recoveries_ = 0;
+  reacquisitions_ = recoveries_ = frozen_ = spikes_ = 0;
+  have_raw_ = false;
+  repeat_time_ = 0.0;
 }
 
 void AttitudeFilter::clear_state() {
@@ -53,6 +55,7 @@ void AttitudeFilter::clear_state() {
   acquisition_ = {};
   correction_.setIdentity();
   still_time_ = 0.0;
+  spike_history_ = 0;
 }
 
 bool AttitudeFilter::quasi_static(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) const {
@@ -218,13 +221,51 @@ void AttitudeFilter::integrate(const Eigen::Vector3d& gyro, double dt, int steps
   last_gyro_ = gyro;
 }
 
+void AttitudeFilter::replace_spike(const Eigen::Vector3d& gyro, double dt) {
+  // q = q_{k−1} ⊗ exp(w_k dt_k) ⊗ exp(w dt) with the outlier w_k; the neighbours' mean w̄ for it:
+  // q ← q ⊗ exp(w dt)⁻¹ ⊗ exp(w_k dt_k)⁻¹ ⊗ exp(w̄ dt_k) ⊗ exp(w dt)   (w = rates − b̂)
+  if (params_.gyro_spike > 0.0 && spike_history_ >= 2) {
+    const Eigen::Vector3d mean = 0.5 * (spike_prev_ + gyro);
+    const double excursion = (spike_cur_ - mean).cwiseAbs().maxCoeff();
+    const double disagreement = (gyro - spike_prev_).cwiseAbs().maxCoeff();
+    if (excursion > params_.gyro_spike && disagreement <= 0.5 * params_.gyro_spike) {
+      const Eigen::Quaterniond a = rotation::quaternion_exp<double>((gyro - bias_) * dt);
+      const Eigen::Quaterniond outlier =
+          rotation::quaternion_exp<double>((spike_cur_ - bias_) * spike_dt_);
+      const Eigen::Quaterniond fixed = rotation::quaternion_exp<double>((mean - bias_) * spike_dt_);
+      q_ = (q_ * a.conjugate() * outlier.conjugate() * fixed * a).normalized();
+      spike_cur_ = mean;
+      ++spikes_;
+    }
+  }
+  spike_prev_ = spike_cur_;
+  spike_cur_ = gyro;
+  spike_dt_ = dt;
+  spike_history_ = std::min(2, spike_history_ + 1);
+}
+
 SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d* accel_in,
                                  double dt, bool quasi_static_evidence, double nominal_dt) {
   corrected_ = false;  // true only on a sample whose correction used a velocity measurement
+  const int spike_history = spike_history_;
+  spike_history_ = 0;  // kept only by a sample integrated in the loop below
   if (!within(gyro, params_.gyro_max)) return SampleUse::kRejected;
   if (initialized_ && !(dt > 0.0 && std::isfinite(dt))) return SampleUse::kRejected;
   const Eigen::Vector3d* accel =
       accel_in != nullptr && within(*accel_in, params_.accel_max) ? accel_in : nullptr;
+  if (params_.stuck_time > 0.0 && accel != nullptr) {
+    // Frozen sensor (see stuck_time): every channel repeated for stuck_time, counted in nominal
+    // sample periods (a rejected sample's dt is carried into the next one by the caller).
+    const bool same = have_raw_ && gyro == raw_gyro_ && *accel == raw_accel_;
+    repeat_time_ = same ? repeat_time_ + (nominal_dt > 0.0 ? nominal_dt : dt) : 0.0;
+    raw_gyro_ = gyro;
+    raw_accel_ = *accel;
+    have_raw_ = true;
+    if (same && repeat_time_ >= params_.stuck_time) {
+      ++frozen_;
+      return SampleUse::kRejected;
+    }
+  }
   if (!initialized_ || dt > params_.max_gap) {
     // Start, or a gap too long to bridge with the gyro: keep the heading, acquire the tilt anew.
     rest_.reset();
@@ -255,6 +296,12 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   }
   // (1) strapdown integration of the bias-corrected rate over this sample's dt
   integrate(gyro, dt, steps);
+  spike_history_ = spike_history;
+  if (steps == 1) {
+    replace_spike(gyro, dt);
+  } else {  // a drop-out: the previous samples are no neighbours of this one
+    spike_history_ = 0;
+  }
   // The first two rows of R(q̂): all that (1) and (2) need.
   const double qw = q_.w(), qx = q_.x(), qy = q_.y(), qz = q_.z();
   ErrorCovariance::Matrix23 r_xy;

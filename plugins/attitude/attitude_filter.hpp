@@ -78,6 +78,18 @@ struct AttitudeFilterParams {
   double quasi_static_gyro = 0.5;   // rad/s: ‖ω‖ below this counts as quasi-static
   double quasi_static_min = 0.5;    // s: quasi-static evidence must hold this long
   double max_gap = 0.25;  // s: a longer dt is not bridged with the interpolated rate: re-acquire
+  // s: a frozen sensor. A noisy sensor never repeats every gyro and accelerometer channel bit for
+  // bit over many samples (BROAD: runs of at most 5 samples, 17 ms); a frozen one (a stalled bus
+  // returning its last registers) looks exactly like rest with a biased gyro. Once the readings
+  // have been identical this long they are rejected, so the fresh reading after them spans the
+  // frozen time (beyond max_gap: the tilt is re-acquired). 0 = off.
+  double stuck_time = 0.1;
+  // rad/s: a one-sample gyro outlier. A sample more than this (on any axis) from the mean of
+  // its two neighbours, which agree with each other to half of it, is an excursion no body makes
+  // (band-limited motion far below the Nyquist rate; BROAD's largest change between consecutive
+  // samples is 6.7 rad/s, in the tapping trial): when the next sample shows it, the outlier's
+  // rotation is replaced by that of the neighbours' mean. 0 = off.
+  double gyro_spike = 10.0;
   double correction_interval = 0.02;  // s: P is propagated and corrected at most this often
   double gravity = 9.81;              // m/s²
   double accel_max = 160.0;           // m/s²: a larger |a_i| is saturated or absurd: no update
@@ -146,6 +158,10 @@ class AttitudeFilter {
   const AttitudeFilterParams& params() const { return params_; }
   std::int64_t reacquisitions() const { return reacquisitions_; }
   std::int64_t recoveries() const { return recoveries_; }
+  /// Samples rejected as a frozen sensor (stuck_time).
+  std::int64_t frozen() const { return frozen_; }
+  /// One-sample gyro outliers replaced (gyro_spike).
+  std::int64_t spikes() const { return spikes_; }
 
  private:
   void clear_state();
@@ -193,7 +209,18 @@ class AttitudeFilter {
   Acquisition acquisition_;
   Eigen::Quaterniond correction_ = Eigen::Quaterniond::Identity();
   double still_time_ = 0.0;  // s of consecutive quasi-static evidence
-  std::int64_t reacquisitions_ = 0, recoveries_ = 0;
+  std::int64_t reacquisitions_ = 0, recoveries_ = 0, frozen_ = 0;
+  // Frozen-sensor test: the last reading, and how long it has repeated.
+  Eigen::Vector3d raw_gyro_ = Eigen::Vector3d::Zero(), raw_accel_ = Eigen::Vector3d::Zero();
+  bool have_raw_ = false;
+  double repeat_time_ = 0.0;
+  // Gyro outlier test: the two previous integrated rates (ω_{k−1}, ω_k), ω_k's dt, and how many
+  // of them are consecutive integrated samples (2: the test can run).
+  void replace_spike(const Eigen::Vector3d& gyro, double dt);
+  Eigen::Vector3d spike_prev_ = Eigen::Vector3d::Zero(), spike_cur_ = Eigen::Vector3d::Zero();
+  double spike_dt_ = 0.0;
+  int spike_history_ = 0;
+  std::int64_t spikes_ = 0;
 };
 
 }  // namespace fusegraph::attitude

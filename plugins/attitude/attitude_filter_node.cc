@@ -135,6 +135,12 @@ void AttitudeFilterNode::report(Report& r) const {
   if (rejected_ > 0) r.count("rejected", rejected_, "gyro beyond gyro_max, or no tilt yet");
   if (missing_gyro_ > 0) r.count("gyro missing or non-finite", missing_gyro_, "skipped");
   if (missing_accel_ > 0) r.count("accel missing or non-finite", missing_accel_);
+  if (filter_.frozen() > 0) {
+    r.count("frozen sensor", filter_.frozen(), "readings repeated for stuck_s: rejected");
+  }
+  if (filter_.spikes() > 0) {
+    r.count("gyro outliers replaced", filter_.spikes(), "one sample beyond gyro_spike");
+  }
   r.count("at rest", rest_samples_);
   r.count("tilt (re-)acquisitions", filter_.reacquisitions());
   if (filter_.recoveries() > 0) {

@@ -68,6 +68,16 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
   c.quasi_static_min = p.number("quasi_static_min_s", c.quasi_static_min,
                                 "acquisition: quasi-static evidence must hold this long to count",
                                 Check::nonnegative(), "s");
+  c.stuck_time =
+      p.number("stuck_s", c.stuck_time,
+               "readings bit-identical (every gyro and accelerometer channel) this long are a "
+               "frozen sensor: rejected, so the next fresh one re-acquires (0 = off)",
+               Check::nonnegative(), "s");
+  c.gyro_spike = p.number("gyro_spike", c.gyro_spike,
+                          "a gyro sample this far (any axis) from the mean of its two neighbours, "
+                          "which agree to half of it, is an outlier: its rotation is replaced by "
+                          "theirs (0 = off)",
+                          Check::nonnegative(), "rad/s");
   c.max_gap = p.number("max_gap_s", c.max_gap,
                        "a longer stamp gap is not bridged with the gyro: the tilt is re-acquired",
                        Check::positive(), "s");

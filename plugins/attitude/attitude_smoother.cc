@@ -20,7 +20,13 @@ int interval_steps(double dt, double nominal_dt) {
 
 }  // namespace
 
-AttitudeSmoother::AttitudeSmoother(const AttitudeFilterParams& params) : params_(params) {}
+AttitudeSmoother::AttitudeSmoother(const AttitudeFilterParams& params) : params_(params) {
+  // The online filter's frozen-sensor and gyro-outlier tests reject or rewrite samples; the
+  // passes here do not carry a rejected sample's time into the next one (the online node does),
+  // so they are off in both passes (README "Parameters").
+  params_.stuck_time = 0.0;
+  params_.gyro_spike = 0.0;
+}
 
 void AttitudeSmoother::clear() {
   samples_.clear();

@@ -45,14 +45,12 @@ const std::vector<Fault>& faults() {
 // reads the faulted data, and changing that would change the tuned filters (docs/RESULTS.md).
 const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
   static const std::map<std::pair<std::string, std::string>, const char*> k{
-      // A gyro fault inside the sensor range is a rotation the accelerometer has to undo; the
-      // attitude filter's tilt correction flows partly into its bias states (after the 20 rad/s
-      // spike its z bias reaches 0.087 rad/s against a true 0.001 within 10 s), so the error
-      // comes back (5.7° at 9 s after the spike, 9° after the stuck second, 2.3° after the
-      // impact's 5 rad/s pulse).
-      {{"gyro_spike_20", "orientation"}, "in-range gyro spike: the correction goes into the bias"},
-      {{"stuck_1s", "orientation"}, "the frozen rate is integrated for 1 s, then as above"},
-      {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, then as above"},
+      // The impact's 5 rad/s gyro pulse (30 ms, three samples at 100 Hz) is a plausible motion,
+      // not a one-sample outlier (attitude_filter's gyro_spike): a 5° rotation the accelerometer
+      // has to undo, with the filter's 4 s time constant and partly through its bias states
+      // (2.3° 5–10 s after). A one-sample in-range spike and a stuck sensor now recover
+      // (gyro_spike, stuck_s; plugins/attitude/README.md).
+      {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, undone slowly"},
       // The EKF holds the last gyro sample over a missing one (README "Bad input"): 0.5 s of a
       // walking rate held, or a rotation from a spike, stuck gyro or impact, which its constant
       // gains undo in 5–10 s, part of it through the bias states.

@@ -181,6 +181,7 @@ TEST(AttitudeAcquisition, AtRestItEndsEarlyAtTheSteadyState) {
   for (const double tau : {1.0, 4.0, 10.0}) {
     AttitudeFilterParams p;
     p.tau_acc = tau;
+    p.stuck_time = 0.0;  // noise-free readings are exactly what a frozen sensor reports
     const Eigen::Quaterniond pose(
         Eigen::AngleAxisd(0.3, Eigen::Vector3d(2.0, -1.0, 0.0).normalized()));
     AttitudeFilter f(p);

@@ -148,5 +148,55 @@ TEST_F(AttitudeRobustness, GyroSpike) {
   EXPECT_LT(deviation(g.error, g.q, clean).max(0.0), 0.3 * kDeg);
 }
 
+// Issue 13 item 3: one in-range sample of +20 rad/s on every axis (a 0.2 rad rotation per axis
+// at 100 Hz that the motion did not make). Its neighbours agree, it is 20 rad/s from their mean:
+// gyro_spike replaces its rotation by theirs when the next sample arrives. Without it the
+// correction takes the filter's 4 s time constant and flows partly into the bias (measured on
+// the fault table: 5.8° still 5–10 s after).
+TEST_F(AttitudeRobustness, InRangeGyroSpikeIsReplaced) {
+  const std::vector<ImuSample> clean_data = walk(30.0, false);
+  std::vector<ImuSample> data = clean_data;
+  std::size_t k15 = 0;
+  while (data[k15].t < 15.0) ++k15;
+  data[k15].gyro += Eigen::Vector3d::Constant(20.0);
+  const DirectRun clean = run_direct(clean_data);
+  const DirectRun d = run_direct(data);
+  const ErrorTrace dev = deviation(d.error, d.q, clean);
+  const Recovery rec = report("in-range gyro spike, direct", dev, d.error, 15.0, 15.01);
+  expect_healthy(d);
+  expect_recovered(rec, "in-range gyro spike, direct");
+  // From the sample after the spike on, the estimate is the clean run's but for the velocity
+  // the spike's rotated specific force added (a few mm/s).
+  EXPECT_LT(dev.max(15.02), 0.2 * kDeg);
+  AttitudeFilterParams off;
+  off.gyro_spike = 0.0;
+  const DirectRun d_off = run_direct(data, {}, off);
+  EXPECT_GT(deviation(d_off.error, d_off.q, clean).max(15.02), 2.0 * kDeg);  // what it fixes
+}
+
+// Issue 13 item 3: every reading frozen for 1 s (a stalled sensor repeats its last registers).
+// It reads as rest with a biased gyro; after stuck_time of identical readings they are rejected,
+// so the first fresh reading spans the frozen time (beyond max_gap: the tilt is re-acquired).
+TEST_F(AttitudeRobustness, FrozenSensorIsRejectedAndReacquired) {
+  const std::vector<ImuSample> clean_data = walk(30.0, false);
+  std::vector<ImuSample> data = clean_data;
+  std::size_t k15 = 0;
+  while (data[k15].t < 15.0) ++k15;
+  int frozen = 0;
+  for (std::size_t k = k15 + 1; k < data.size() && data[k].t < 16.0; ++k, ++frozen) {
+    data[k].gyro = data[k15].gyro;
+    data[k].accel = data[k15].accel;
+  }
+  const DirectRun clean = run_direct(clean_data);
+  const DirectRun d = run_direct(data);
+  const Recovery rec =
+      report("frozen sensor 1 s, direct", deviation(d.error, d.q, clean), d.error, 15.0, 16.0);
+  expect_healthy(d);
+  expect_recovered(rec, "frozen sensor, direct");
+  // All but the first stuck_time of the frozen samples are rejected.
+  const double dt = data[1].t - data[0].t;
+  EXPECT_NEAR(d.rejected, frozen - AttitudeFilterParams{}.stuck_time / dt, 2.0);
+}
+
 }  // namespace
 }  // namespace fusegraph::attitude_test

@@ -52,6 +52,8 @@ std::map<std::string, std::vector<double>> expected_defaults() {
       {"quasi_static_gyro", {c.quasi_static_gyro}},
       {"quasi_static_min_s", {c.quasi_static_min}},
       {"max_gap_s", {c.max_gap}},
+      {"stuck_s", {c.stuck_time}},
+      {"gyro_spike", {c.gyro_spike}},
       {"correction_interval_s", {c.correction_interval}},
       {"accel_delay_s", {c.accel_delay}},
       {"gyro_latency_s", {c.gyro_latency}},
@@ -103,7 +105,7 @@ TEST_P(AttitudeNodeParams, EveryListedDefaultIsTheParamsStructDefault) {
     }
   }
   EXPECT_EQ(listed.size(), expected.size()) << "a parameter is not listed";
-  EXPECT_EQ(listed.size(), 27u);
+  EXPECT_EQ(listed.size(), 29u);
   // And the values the node configures from no parameters at all are the struct, exactly.
   const AttitudeFilterParams read = attitude::read_attitude_params(Params::describe());
   const AttitudeFilterParams c;
@@ -159,7 +161,7 @@ std::vector<Bound> bounds() {
     b.push_back({key, "0", "1e-9"});  // positive
   }
   for (const char* key : {"bias_random_walk", "velocity_sigma_acquired", "quasi_static_min_s",
-                          "correction_interval_s"}) {
+                          "correction_interval_s", "stuck_s", "gyro_spike"}) {
     b.push_back({key, "-1e-9", "0"});  // non-negative
   }
   b.push_back({"accel_delay_s", "0.1000001", "0.1"});
