@@ -126,6 +126,7 @@ void ExtendedKalmanFilterNode::reset() {
   if (six_) six_->reset();
   clock_.configure(max_gap_s_);
   last_gyro_.setZero();
+  ready_ = false;
   gyro_missing_ = accel_missing_ = 0;
 }
 
@@ -155,16 +156,28 @@ void ExtendedKalmanFilterNode::invalidate_update_outputs(double time) {
 void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
   // Time from the gyro port's stamps: repeated, backward or non-finite stamps are skipped
   // (outputs as they were) and counted.
+  // A missing gyro sample (invalid, not finite or beyond gyro_max) is not propagated with the
+  // last good one held (0.5 s of a walking rate held was a rotation the accelerometer took 5-10
+  // s to undo, issue 13 item 3): the clock does not tick, so the next good sample's dt spans it,
+  // and a run longer than max_gap_s re-initialises roll and pitch. The estimate is held.
+  if (!(gyro_in_.valid() && gyro_in_.value().allFinite() &&
+        gyro_in_.value().cwiseAbs().maxCoeff() <= gyro_max_)) {
+    ++gyro_missing_;
+    const double t = std::isfinite(gyro_in_.stamp()) ? gyro_in_.stamp() : clock_.stamp();
+    if (ready_ && std::isfinite(t) && t > clock_.stamp()) {
+      if (six_state_) {
+        publish(*six_, six_->eta(), false, t);
+      } else {
+        publish(*orientation_, orientation_->bias(), false, t);
+      }
+    }
+    return;
+  }
   const SampleClock::Step tick_step = clock_.tick(gyro_in_.stamp());
   if (!SampleClock::accepted(tick_step)) return;
   const double dt = clock_.dt(), median = clock_.median_dt();
   const bool long_gap = tick_step == SampleClock::Step::kLongGap;
-  if (gyro_in_.valid() && gyro_in_.value().allFinite() &&
-      gyro_in_.value().cwiseAbs().maxCoeff() <= gyro_max_) {
-    last_gyro_ = gyro_in_.value();
-  } else {
-    ++gyro_missing_;  // zero-order hold of the last good sample
-  }
+  last_gyro_ = gyro_in_.value();
   const bool accel_ok = usable_accel(accel_in_, accel_max_);
   if (!accel_ok) ++accel_missing_;
   const Eigen::Vector3d accel =
@@ -188,6 +201,7 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
     updated = ready && orientation_->updated();
     if (ready) publish(*orientation_, orientation_->bias(), updated, clock_.stamp());
   }
+  ready_ = ready;
   if (!ready) {
     const double t = clock_.stamp();
     euler_out_.invalidate(t);

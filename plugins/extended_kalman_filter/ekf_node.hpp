@@ -27,7 +27,8 @@
 // non-finite stamps are skipped and counted; a gap above max_gap_s is not integrated and roll
 // and pitch are re-initialised from the next accelerometer sample.
 // Bad input: a gyro sample that is invalid, not finite or beyond gyro_max (the sensor range) is
-// replaced by the last good one (counted: gyro_missing); an accelerometer sample that is
+// skipped, the estimate held (counted: gyro_missing): the next good sample's dt spans it, and a
+// run of them longer than max_gap_s re-initialises roll and pitch; an accelerometer sample that is
 // invalid, not finite, zero or beyond accel_max is a missing measurement (counted: accel_missing;
 // predict only). Pitch is held at |θ2| ≤ 89° (counted: pitch_clamped). The outputs are never NaN.
 #pragma once
@@ -67,6 +68,7 @@ class ExtendedKalmanFilterNode final : public Node {
   SampleClock clock_;
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
   std::int64_t gyro_missing_ = 0, accel_missing_ = 0;
+  bool ready_ = false;  // the last step produced an estimate
 
   InputPort<3> gyro_in_, accel_in_;
   InputPort<2> tilt_rate_in_;

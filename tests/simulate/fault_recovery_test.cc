@@ -51,11 +51,10 @@ const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
       // (2.3° 5–10 s after). A one-sample in-range spike and a stuck sensor now recover
       // (gyro_spike, stuck_s; plugins/attitude/README.md).
       {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, undone slowly"},
-      // The EKF holds the last gyro sample over a missing one (README "Bad input"): 0.5 s of a
-      // walking rate held, or a rotation from a spike, stuck gyro or impact, which its constant
-      // gains undo in 5–10 s, part of it through the bias states.
-      {{"nan_row", "ekf"}, "0.5 s of the last gyro sample held (zero-order hold)"},
-      {{"nan_gyro_x", "ekf"}, "0.5 s of the last gyro sample held (zero-order hold)"},
+      // The EKF's model undoes a rotation from a spike, a stuck gyro or an impact, or the one
+      // lost over a backward clock step, with its constant gains in 5–10 s, part of it through
+      // the bias states. (A missing gyro sample is no longer held over: nan_row and nan_gyro_x
+      // recover, plugins/extended_kalman_filter/README.md "Bad input".)
       {{"stamp_jump_back", "ekf"}, "6.0 s: the rotation of the skipped 0.5 s is lost"},
       {{"gyro_spike_20", "ekf"}, "in-range gyro spike: a 20° rotation undone slowly"},
       {{"stuck_1s", "ekf"}, "the frozen rate is integrated for 1 s"},

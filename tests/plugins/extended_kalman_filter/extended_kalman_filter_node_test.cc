@@ -265,7 +265,8 @@ TEST_F(EkfNodeTest, GraphRunCountsNaNInputsAndNeverEmitsNaN) {
       const Eigen::Vector4d q(out.at("quaternion.w")[k], out.at("quaternion.x")[k],
                               out.at("quaternion.y")[k], out.at("quaternion.z")[k]);
       ASSERT_NEAR(q.norm(), 1.0, 1e-12);
-      const bool no_update = k == 0 || k == 80 || k == 81 || k == 90;
+      // k = 50: the gyro sample is missing, so the step is skipped (estimate held, no update).
+      const bool no_update = k == 0 || k == 50 || k == 80 || k == 81 || k == 90;
       EXPECT_EQ(std::isnan(out.at("nis")[k]), no_update) << k;
     }
     EXPECT_NEAR(rotation::wrap_angle(out.at("euler.roll").back() - t.euler.back()[0]), 0.0, 0.03);
