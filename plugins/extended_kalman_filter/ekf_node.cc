@@ -101,6 +101,10 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
                         "a longer gap between stamps is not integrated: roll and pitch are "
                         "re-initialised from the next accelerometer sample",
                         Check::positive(), "s");
+  stuck_s_ = p.number("stuck_s", 0.1,
+                      "readings bit-identical on every gyro and accelerometer channel this long "
+                      "are a frozen sensor: skipped like missing gyro samples (0 = off)",
+                      Check::nonnegative(), "s");
   if (describing) six_state_ = false;
   const int m = six_state_ ? 4 : 2;
   ports.input("gyro", types::kVector3, gyro_in_, "body rate ω, rad/s");
@@ -127,6 +131,9 @@ void ExtendedKalmanFilterNode::reset() {
   clock_.configure(max_gap_s_);
   last_gyro_.setZero();
   ready_ = false;
+  have_raw_ = false;
+  repeat_time_ = 0.0;
+  frozen_ = 0;
   gyro_missing_ = accel_missing_ = 0;
 }
 
@@ -160,8 +167,23 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
   // last good one held (0.5 s of a walking rate held was a rotation the accelerometer took 5-10
   // s to undo, issue 13 item 3): the clock does not tick, so the next good sample's dt spans it,
   // and a run longer than max_gap_s re-initialises roll and pitch. The estimate is held.
-  if (!(gyro_in_.valid() && gyro_in_.value().allFinite() &&
-        gyro_in_.value().cwiseAbs().maxCoeff() <= gyro_max_)) {
+  bool gyro_ok = gyro_in_.valid() && gyro_in_.value().allFinite() &&
+                 gyro_in_.value().cwiseAbs().maxCoeff() <= gyro_max_;
+  if (gyro_ok && stuck_s_ > 0.0 && accel_in_.valid()) {
+    // A frozen sensor (a stalled bus repeating its registers) reads as rest with a biased gyro;
+    // a noisy one never repeats all six channels for long (BROAD: at most 17 ms). Counted in
+    // median sample periods, skipped like missing samples once it has lasted stuck_s.
+    const bool same = have_raw_ && gyro_in_.value() == raw_gyro_ && accel_in_.value() == raw_accel_;
+    repeat_time_ = same ? repeat_time_ + clock_.median_dt() : 0.0;
+    raw_gyro_ = gyro_in_.value();
+    raw_accel_ = accel_in_.value();
+    have_raw_ = true;
+    if (same && clock_.median_dt() > 0.0 && repeat_time_ >= stuck_s_) {
+      gyro_ok = false;
+      ++frozen_;
+    }
+  }
+  if (!gyro_ok) {
     ++gyro_missing_;
     const double t = std::isfinite(gyro_in_.stamp()) ? gyro_in_.stamp() : clock_.stamp();
     if (ready_ && std::isfinite(t) && t > clock_.stamp()) {
@@ -213,6 +235,9 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
 }
 
 void ExtendedKalmanFilterNode::report(Report& r) const {
+  if (frozen_ > 0) {
+    r.count("frozen sensor", frozen_, "readings repeated for stuck_s: skipped (in gyro_missing)");
+  }
   r.count("gyro_missing", gyro_missing_,
           "invalid/non-finite gyro or beyond gyro_max: last good sample held");
   r.count("accel_missing", accel_missing_,

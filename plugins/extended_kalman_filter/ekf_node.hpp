@@ -69,6 +69,11 @@ class ExtendedKalmanFilterNode final : public Node {
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
   std::int64_t gyro_missing_ = 0, accel_missing_ = 0;
   bool ready_ = false;  // the last step produced an estimate
+  // Frozen-sensor test (stuck_s): the last reading and how long it has repeated.
+  double stuck_s_ = 0.1, repeat_time_ = 0.0;
+  Eigen::Vector3d raw_gyro_ = Eigen::Vector3d::Zero(), raw_accel_ = Eigen::Vector3d::Zero();
+  bool have_raw_ = false;
+  std::int64_t frozen_ = 0;
 
   InputPort<3> gyro_in_, accel_in_;
   InputPort<2> tilt_rate_in_;

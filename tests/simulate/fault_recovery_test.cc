@@ -51,13 +51,13 @@ const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
       // (2.3° 5–10 s after). A one-sample in-range spike and a stuck sensor now recover
       // (gyro_spike, stuck_s; plugins/attitude/README.md).
       {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, undone slowly"},
-      // The EKF's model undoes a rotation from a spike, a stuck gyro or an impact, or the one
-      // lost over a backward clock step, with its constant gains in 5–10 s, part of it through
-      // the bias states. (A missing gyro sample is no longer held over: nan_row and nan_gyro_x
-      // recover, plugins/extended_kalman_filter/README.md "Bad input".)
+      // The EKF's model undoes a rotation from an in-range spike or an impact, or the one lost
+      // over a backward clock step, with its constant gains in 5–10 s, part of it through the
+      // bias states. (A missing gyro sample is no longer held over and a frozen sensor is
+      // skipped: nan_row, nan_gyro_x and stuck_1s recover, plugins/extended_kalman_filter/
+      // README.md "Bad input", `stuck_s`.)
       {{"stamp_jump_back", "ekf"}, "6.0 s: the rotation of the skipped 0.5 s is lost"},
       {{"gyro_spike_20", "ekf"}, "in-range gyro spike: a 20° rotation undone slowly"},
-      {{"stuck_1s", "ekf"}, "the frozen rate is integrated for 1 s"},
       {{"impact", "ekf"}, "6.6 s: the 5 rad/s pulse is a 5° rotation"},
   };
   return k;
