@@ -6,8 +6,8 @@
 // Recovery (issue 13 item 3): after the fault ends, the error must be back under
 //   threshold = max(1°, the clean run's 95th percentile error)
 // within 5 s, or, where the clean run's own error is near or over that threshold (it is over it
-// at 5 % of the samples by construction), no more than 0.25° above the clean run's error at the
-// same sample: bound(t) = max(threshold, clean(t) + 0.25°). Both runs see the same motion and
+// at 5 % of the samples by construction), no more than 0.5° above the clean run's error at the
+// same sample: bound(t) = max(threshold, clean(t) + 0.5°). Both runs see the same motion and
 // noise, so a recovered filter's estimate converges to the clean run's. The recovery time is the
 // time from the end of the fault to the last sample of the next 10 s that misses the bound (or
 // has no valid estimate); 0 when none does.
