@@ -45,26 +45,19 @@ const std::vector<Fault>& faults() {
 // reads the faulted data, and changing that would change the tuned filters (docs/RESULTS.md).
 const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
   static const std::map<std::pair<std::string, std::string>, const char*> k{
-      // A gyro fault inside the sensor range is a rotation the accelerometer has to undo; the
-      // attitude filter's tilt correction flows partly into its bias states (after the 20 rad/s
-      // spike its z bias reaches 0.087 rad/s against a true 0.001 within 10 s), so the error
-      // comes back (5.7° at 9 s after the spike, 9° after the stuck second, 2.3° after the
-      // impact's 5 rad/s pulse).
-      {{"gyro_spike_20", "orientation"}, "in-range gyro spike: the correction goes into the bias"},
-      {{"stuck_1s", "orientation"}, "the frozen rate is integrated for 1 s, then as above"},
-      {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, then as above"},
-      // A stuck sensor reads exactly as a rest with a biased gyro: the gravity monitor flags it
-      // quasi-static, one F2 update takes the frozen rate (0.3 rad/s, 6 σ of the prior) as the
-      // gyro bias, and the vector test then locks F3 out: the estimate turns at that rate.
-      {{"stuck_1s", "hybrid_robust"}, "stuck = rest with a biased gyro: the bias is learnt"},
-      // The EKF holds the last gyro sample over a missing one (README "Bad input"): 0.5 s of a
-      // walking rate held, or a rotation from a spike, stuck gyro or impact, which its constant
-      // gains undo in 5–10 s, part of it through the bias states.
-      {{"nan_row", "ekf"}, "0.5 s of the last gyro sample held (zero-order hold)"},
-      {{"nan_gyro_x", "ekf"}, "0.5 s of the last gyro sample held (zero-order hold)"},
+      // The impact's 5 rad/s gyro pulse (30 ms, three samples at 100 Hz) is a plausible motion,
+      // not a one-sample outlier (attitude_filter's gyro_spike): a 5° rotation the accelerometer
+      // has to undo, with the filter's 4 s time constant and partly through its bias states
+      // (2.3° 5–10 s after). A one-sample in-range spike and a stuck sensor now recover
+      // (gyro_spike, stuck_s; plugins/attitude/README.md).
+      {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, undone slowly"},
+      // The EKF's model undoes a rotation from an in-range spike or an impact, or the one lost
+      // over a backward clock step, with its constant gains in 5–10 s, part of it through the
+      // bias states. (A missing gyro sample is no longer held over and a frozen sensor is
+      // skipped: nan_row, nan_gyro_x and stuck_1s recover, plugins/extended_kalman_filter/
+      // README.md "Bad input", `stuck_s`.)
       {{"stamp_jump_back", "ekf"}, "6.0 s: the rotation of the skipped 0.5 s is lost"},
       {{"gyro_spike_20", "ekf"}, "in-range gyro spike: a 20° rotation undone slowly"},
-      {{"stuck_1s", "ekf"}, "the frozen rate is integrated for 1 s"},
       {{"impact", "ekf"}, "6.6 s: the 5 rad/s pulse is a 5° rotation"},
   };
   return k;
