@@ -10,53 +10,23 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "attitude_filter.hpp"
 #include "attitude_smoother.hpp"
 #include "fusegraph/graph.hpp"
-#include "fusegraph/io/csv.hpp"
 #include "fusegraph/plugin.hpp"
 #include "fusegraph_bench_support.hpp"
+#include "orientation_bench_rows.hpp"
 
 namespace {
 
 using namespace fusegraph;
 
-struct Row {
-  double t;
-  Eigen::Vector3d gyro, accel;
-};
+using Row = test_support::ImuRow;
 
-std::vector<Row> load_rows() {
-  std::vector<Row> rows;
-  const std::string path =
-      std::string(FUSEGRAPH_SHARED_DATA_DIR) + "/broad/07_undisturbed_fast_rotation_B.csv.gz";
-  if (std::filesystem::exists(path)) {
-    CsvReader r(path);
-    r.select({r.column("t"), r.column("gx"), r.column("gy"), r.column("gz"), r.column("ax"),
-              r.column("ay"), r.column("az")});
-    while (r.next()) {
-      const auto v = r.values();
-      rows.push_back({v[0], {v[1], v[2], v[3]}, {v[4], v[5], v[6]}});
-    }
-    return rows;
-  }
-  // Synthetic: a swaying body at 200 Hz (same order of work per sample).
-  for (int k = 0; k < 40000; ++k) {
-    const double t = 0.005 * k;
-    const Eigen::Vector3d w(0.5 * std::sin(2.0 * t), 0.4 * std::cos(1.3 * t), 0.1);
-    rows.push_back({t, w, Eigen::Vector3d(0.3 * std::sin(5.0 * t), 0.2, 9.81)});
-  }
-  return rows;
-}
-
-const std::vector<Row>& rows() {
-  static const std::vector<Row> data = load_rows();
-  return data;
-}
+const std::vector<Row>& rows() { return test_support::orientation_bench_rows(); }
 
 void BM_AttitudeFilter(benchmark::State& state) {
   attitude::AttitudeFilter f;
