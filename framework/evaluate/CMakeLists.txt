@@ -1,9 +1,10 @@
-# Error metrics against ground truth (BROAD metric, Euler errors, QRI detection, NIS consistency)
-# and `fusegraph evaluate`.
-add_library(evaluate STATIC src/metrics.cc src/trial.cc)
+# Error metrics against ground truth (BROAD metric, Euler errors, QRI detection, NIS consistency),
+# compare's runs and results tables (fusegraph/eval/compare.hpp), and `fusegraph evaluate`.
+add_library(evaluate STATIC src/metrics.cc src/trial.cc src/compare_run.cc src/compare_report.cc
+  src/compare_markdown.cc)
 add_library(fusegraph::evaluate ALIAS evaluate)
 target_include_directories(evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(evaluate PUBLIC engine io math)
+target_link_libraries(evaluate PUBLIC engine io math PRIVATE Threads::Threads)
 target_compile_options(evaluate PRIVATE ${FUSEGRAPH_WARNINGS})
 
 # `fusegraph evaluate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
@@ -13,8 +14,9 @@ target_link_libraries(evaluate_cli PUBLIC evaluate cli_api)
 target_compile_options(evaluate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
 
 # `fusegraph compare`: N pipelines × M recordings on a thread pool, one results table
-# (Markdown/CSV/JSON), figures through scripts/plot_results.py (installed beside the data).
-add_library(compare_cli OBJECT cli_compare.cc compare_report.cc compare_markdown.cc)
+# (Markdown/CSV/JSON; the library's fusegraph/eval/compare.hpp), figures through
+# scripts/plot_results.py (installed beside the data).
+add_library(compare_cli OBJECT cli_compare.cc)
 target_link_libraries(compare_cli PUBLIC evaluate cli_api Threads::Threads)
 target_compile_definitions(compare_cli PRIVATE FUSEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(compare_cli PRIVATE ${FUSEGRAPH_WARNINGS})

@@ -6,10 +6,10 @@
 // csv_sink writing <out>/<pipeline>__<recording>.csv (and every imu_model reading the
 // recording's <stem>_calibration.yaml when the simulator wrote one), exactly as `fusegraph
 // evaluate` does, and scores it with the evaluation library (fusegraph/eval/trial.hpp). Writes
-// <out>/results.md, results.csv and results.json (compare_report.hpp) and prints the per-pipeline
-// ranking. `--set P:node.param=value` applies to pipeline P only (an unknown P is a usage error).
-// A failing run (bad config, missing column, ...) is reported and the others go on; the
-// exit status is then 1. `--plots` runs scripts/plot_results.py over results.csv into
+// <out>/results.md, results.csv and results.json (fusegraph/eval/compare.hpp) and prints the
+// per-pipeline ranking. `--set P:node.param=value` applies to pipeline P only (an unknown P is a
+// usage error). A failing run (bad config, missing column, ...) is reported and the others go on;
+// the exit status is then 1. `--plots` runs scripts/plot_results.py over results.csv into
 // <out>/figures (plot_script() says where the script is looked for).
 #include <sys/resource.h>
 
@@ -26,11 +26,8 @@
 #include <thread>
 #include <vector>
 
-#include "compare_report.hpp"
 #include "fusegraph/cli/subcommand.hpp"
-#include "fusegraph/config_tree.hpp"
-#include "fusegraph/eval/trial.hpp"
-#include "fusegraph/graph.hpp"
+#include "fusegraph/eval/compare.hpp"
 #include "fusegraph/io/imu_calibration.hpp"
 
 namespace fusegraph::cli {
@@ -48,147 +45,6 @@ struct CompareArgs {
   eval::ReportOptions report;
   eval::EvaluationOptions options;
 };
-
-std::string only_node(const ConfigPtr& root, const std::string& type, const std::string& config) {
-  const auto found = eval::nodes_of_type(root, type);
-  if (found.size() != 1) {
-    throw std::runtime_error(config + ": compare needs exactly one " + type + " node, found " +
-                             std::to_string(found.size()));
-  }
-  return found.front();
-}
-
-std::string yaml_quoted(const std::string& path) {
-  return "\"" + fs::absolute(path).string() + "\"";
-}
-
-/// BROAD groups of a recording from trials.json beside it (empty when there is none).
-std::vector<std::string> broad_groups(const std::string& recording, const std::string& name) {
-  const fs::path index = fs::path(recording).parent_path() / "trials.json";
-  std::vector<std::string> groups;
-  if (!fs::exists(index)) return groups;
-  const ConfigPtr trials = load_yaml_file(index.string());  // JSON is YAML
-  const ConfigPtr trial = trials->get(name);
-  const ConfigPtr list = trial ? trial->get("groups") : nullptr;
-  if (list) {
-    for (const ConfigPtr& g : list->items) groups.push_back(g->scalar);
-  }
-  return groups;
-}
-
-/// One `--set`: `PIPELINE:node.param=value` targets that pipeline, `node.param=value` (no ':'
-/// before the '=') every pipeline.
-struct Override {
-  bool targeted = false;
-  std::string pipeline;  // when targeted
-  std::string assignment;
-};
-
-Override split_override(const std::string& text) {
-  const std::size_t colon = text.find(':');
-  if (colon != std::string::npos && colon < text.find('=')) {
-    return {true, text.substr(0, colon), text.substr(colon + 1)};
-  }
-  return {false, "", text};
-}
-
-/// The overrides of `--set`; throws a usage error when one names a pipeline that is not compared.
-std::vector<Override> parse_overrides(const std::vector<std::string>& sets,
-                                      const std::vector<std::string>& pipelines) {
-  std::vector<Override> out;
-  for (const std::string& s : sets) {
-    Override o = split_override(s);
-    if (o.targeted) {
-      if (std::find(pipelines.begin(), pipelines.end(), o.pipeline) == pipelines.end()) {
-        std::string names;
-        for (const std::string& p : pipelines) names += (names.empty() ? "" : ", ") + p;
-        throw CLI::ValidationError("--set", "unknown pipeline '" + o.pipeline + "' in '" + s +
-                                                "'; the pipelines are: " + names);
-      }
-    }
-    out.push_back(std::move(o));
-  }
-  return out;
-}
-
-/// Whether a pipeline reads a magnetometer (9D): a csv_source output that reads a column mx, my
-/// or mz, or is named mag... (the yaw of a 6D pipeline is unobservable). False when the config
-/// cannot be read (its runs then fail with the reason).
-bool reads_magnetometer(const std::string& config) {
-  try {
-    const ConfigPtr root = load_yaml_file(config);
-    for (const std::string& name : eval::nodes_of_type(root, "csv_source")) {
-      const ConfigPtr params = root->get("nodes")->get(name)->get("params");
-      const ConfigPtr outputs = params ? params->get("outputs") : nullptr;
-      if (!outputs) continue;
-      for (const auto& [port, spec] : outputs->map) {
-        if (port.rfind("mag", 0) == 0) return true;
-        const ConfigPtr columns = spec ? spec->get("columns") : nullptr;
-        if (!columns) continue;
-        for (const ConfigPtr& c : columns->items) {
-          if (c && (c->scalar == "mx" || c->scalar == "my" || c->scalar == "mz")) return true;
-        }
-      }
-    }
-  } catch (const std::exception&) {
-    // Unreadable config: its runs fail and say why; the sensors column does not matter then.
-  }
-  return false;
-}
-
-/// Graph construction loads plugin libraries through one registry scan; it is serialised so
-/// that runs on different threads never scan or dlopen concurrently. Running is parallel.
-std::mutex build_mutex;
-
-void run_one(const CompareArgs& a, const std::vector<Override>& overrides, eval::CompareRun& run) {
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    run.truth_path = fs::absolute(eval::truth_path_for(run.recording_path)).string();
-    std::unique_ptr<Graph> graph;
-    {
-      std::lock_guard<std::mutex> lock(build_mutex);
-      const ConfigPtr root = load_yaml_file(run.config);
-      GraphOptions options;
-      options.overrides = {
-          only_node(root, "csv_source", run.config) + ".path=" + yaml_quoted(run.recording_path),
-          only_node(root, "csv_sink", run.config) + ".path=" + yaml_quoted(run.estimate_path)};
-      const fs::path calibration =
-          fs::path(run.recording_path).parent_path() / (run.recording + "_calibration.yaml");
-      if (fs::exists(calibration)) {
-        for (const std::string& model : eval::nodes_of_type(root, "imu_model")) {
-          options.overrides.push_back(model + ".calibration=" + yaml_quoted(calibration.string()));
-        }
-      }
-      for (const Override& o : overrides) {
-        if (!o.targeted || o.pipeline == run.pipeline) {
-          options.overrides.push_back(o.assignment);
-        }
-      }
-      graph = std::make_unique<Graph>(
-          Graph::from_config(root, fs::absolute(run.config).parent_path().string(), options));
-    }
-    graph->run();
-    graph.reset();  // closes the sink's file before it is read
-    run.result = eval::evaluate_trial(run.estimate_path, run.truth_path, a.options);
-    run.ok = true;
-  } catch (const std::exception& e) {
-    run.ok = false;
-    run.error = e.what();
-  }
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-/// Unique pipeline names: the config file stems, with `_2`, `_3` ... on repeats.
-std::vector<std::string> pipeline_names(const std::vector<std::string>& configs) {
-  std::vector<std::string> names;
-  std::map<std::string, int> seen;
-  for (const std::string& c : configs) {
-    const std::string stem = fs::path(c).stem().string();
-    const int n = ++seen[stem];
-    names.push_back(n == 1 ? stem : stem + "_" + std::to_string(n));
-  }
-  return names;
-}
 
 /// The plotting script: $FUSEGRAPH_PLOT_SCRIPT, else <prefix>/share/fusegraph/scripts/ next to
 /// the installed executable (<prefix>/bin/fusegraph), else the source tree compiled in.
@@ -223,28 +79,21 @@ double cpu_seconds() {
 
 int compare(const CompareArgs& a) {
   const std::vector<std::string> recordings = eval::find_recordings(a.data);
-  const std::vector<std::string> pipelines = pipeline_names(a.configs);
-  const std::vector<Override> overrides = parse_overrides(a.overrides, pipelines);
+  const std::vector<std::string> pipelines = eval::compare_pipeline_names(a.configs);
+  std::vector<eval::CompareOverride> overrides;
+  try {
+    overrides = eval::parse_compare_overrides(a.overrides, pipelines);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--set", e.what());
+  }
   std::vector<bool> magnetometer;
-  for (const std::string& c : a.configs) magnetometer.push_back(reads_magnetometer(c));
+  for (const std::string& c : a.configs) magnetometer.push_back(eval::reads_magnetometer(c));
   fs::create_directories(a.out);
   std::vector<eval::CompareRun> runs;
   for (std::size_t c = 0; c < a.configs.size(); ++c) {
     for (const std::string& rec : recordings) {
-      eval::CompareRun run;
-      run.pipeline = pipelines[c];
-      run.config = a.configs[c];
-      run.recording_path = rec;
-      run.recording = eval::recording_name(rec);
-      run.magnetometer = magnetometer[c];
-      run.estimate_path =  // absolute, so that results.csv can be read from anywhere
-          fs::absolute(fs::path(a.out) / (run.pipeline + "__" + run.recording + ".csv")).string();
-      try {
-        run.groups = broad_groups(rec, run.recording);
-      } catch (const std::exception& e) {
-        run.error = e.what();
-      }
-      runs.push_back(std::move(run));
+      runs.push_back(
+          eval::prepare_compare_run(a.configs[c], pipelines[c], rec, a.out, magnetometer[c]));
     }
   }
   const double cpu_start = cpu_seconds();
@@ -254,7 +103,7 @@ int compare(const CompareArgs& a) {
   const bool progress = show_progress();
   auto worker = [&] {
     for (std::size_t k = next++; k < runs.size(); k = next++) {
-      if (runs[k].error.empty()) run_one(a, overrides, runs[k]);
+      eval::run_compare(runs[k], overrides, a.options);
       const std::size_t done = ++finished;
       if (progress) {
         std::lock_guard<std::mutex> lock(print_mutex);
@@ -273,18 +122,9 @@ int compare(const CompareArgs& a) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu = cpu_seconds() - cpu_start;
 
-  const auto means = eval::compare_means(runs, pipelines);
-  const auto ranking = eval::compare_ranking(runs, pipelines);
+  const std::string ranking = eval::write_compare_report(runs, pipelines, a.out, a.report);
   const fs::path out(a.out);
-  write_file_atomically((out / "results.md").string(),
-                        eval::compare_markdown(runs, means, ranking, a.report));
-  write_file_atomically((out / "results.csv").string(), eval::compare_csv(runs, means));
-  write_file_atomically((out / "results.json").string(), eval::compare_json(runs, means, ranking));
-
-  if (!quiet()) {
-    std::printf("Ranking by %s (degrees, mean over recordings):\n%s", eval::ranked_metric().title,
-                eval::compare_ranking_table(ranking).c_str());
-  }
+  if (!quiet()) std::printf("%s", ranking.c_str());
   int failed = 0;
   for (const eval::CompareRun& r : runs) {
     if (r.ok) continue;

@@ -1,11 +1,11 @@
 // results.md of `fusegraph compare`: the ranking, the ranked metric per recording with its
-// winner, the runs, the means and the failures (compare_report.hpp, COMPARE.md).
+// winner, the runs, the means and the failures (fusegraph/eval/compare.hpp, COMPARE.md).
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
-#include "compare_report.hpp"
+#include "fusegraph/eval/compare.hpp"
 
 namespace fusegraph::eval {
 namespace {
@@ -38,7 +38,7 @@ Columns choose_columns(const std::vector<CompareRun>& runs, const ReportOptions&
                                               [](const CompareRun& r) { return r.magnetometer; });
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     const bool any = std::any_of(runs.begin(), runs.end(), [&](const CompareRun& r) {
-      return r.ok && std::isfinite(metrics[i].value(r.result));
+      return r.ok && std::isfinite(compare_value(r, i));
     });
     if (!any) {
       c.empty.push_back(metrics[i].title);
@@ -74,7 +74,7 @@ std::string per_recording(const std::vector<CompareRun>& runs,
   for (const CompareRun& r : runs) {
     if (std::find(recordings.begin(), recordings.end(), r.recording) == recordings.end())
       recordings.push_back(r.recording);
-    if (r.ok) value[r.recording][r.pipeline] = metric.value(r.result);
+    if (r.ok) value[r.recording][r.pipeline] = compare_value(r, 0);
   }
   std::string out = std::string("## ") + metric.title + " per recording (degrees)\n\n| recording |";
   std::string rule = "|---|";
@@ -141,7 +141,7 @@ std::string compare_markdown(const std::vector<CompareRun>& runs,
     for (const std::size_t i : columns.shown) {
       out +=
           " " +
-          (r.ok ? metric_cell(metrics[i].value(r.result), metrics[i].title, r.magnetometer, options)
+          (r.ok ? metric_cell(compare_value(r, i), metrics[i].title, r.magnetometer, options)
                 : std::string("–")) +
           " |";
     }

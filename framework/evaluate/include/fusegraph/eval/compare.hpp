@@ -1,4 +1,5 @@
-// The results tables of `fusegraph compare` (private to the compare_cli target).
+// `fusegraph compare` as a library (COMPARE.md): the runs (one pipeline on one recording, as the
+// CLI and the Python package's compare_run make them), and the results tables.
 //
 // One row per pipeline × recording (a run), then per pipeline the mean over its successful runs
 // and, for BROAD recordings with trials.json beside them, the mean over each group's trials (the
@@ -29,12 +30,17 @@ struct CompareRun {
   std::string error;  // when !ok
   double seconds = 0.0;
   TrialResult result;
+  /// The metric values, one per compare_metrics(); empty: computed from `result`. Set when a run
+  /// is rebuilt from a results row (the Python package), whose TrialResult is not kept.
+  std::vector<double> values;
 };
 
 /// A metric of a run: title (CSV/JSON key, same as evaluate's report) and value (degrees for
 /// angles, NaN when not available).
 using CompareMetric = eval::Metric;
 const std::vector<CompareMetric>& compare_metrics();
+/// compare_metrics()[metric] of a run (its `values` when set, else from its result).
+double compare_value(const CompareRun& run, std::size_t metric);
 /// The metric pipelines are ranked by: "incl RMSE", the BROAD figure, which needs no heading and
 /// so scores 6D and 9D filters alike (lower is better).
 const CompareMetric& ranked_metric();
@@ -81,7 +87,56 @@ std::string compare_json(const std::vector<CompareRun>& runs, const std::vector<
 /// The ranking table, also printed at the end of a compare.
 std::string compare_ranking_table(const std::vector<CompareRank>& ranking);
 
+/// "Ranking by incl RMSE (degrees, mean over recordings):" and the table, as compare prints it.
+std::string compare_ranking_text(const std::vector<CompareRank>& ranking);
+
 /// Shared by the writers: `v` formatted, or `missing` when not finite.
 std::string compare_number(double v, const char* format, const char* missing);
+
+// --- Running (the CLI's code path, shared with the Python package's compare_run) ---
+
+/// Unique pipeline names: the config file stems, with `_2`, `_3` ... on repeats.
+std::vector<std::string> compare_pipeline_names(const std::vector<std::string>& configs);
+
+/// One `--set`: `PIPELINE:node.param=value` targets that pipeline, `node.param=value` (no ':'
+/// before the '=') every pipeline.
+struct CompareOverride {
+  bool targeted = false;
+  std::string pipeline;  // when targeted
+  std::string assignment;
+  /// Whether it applies to `name`.
+  bool applies_to(const std::string& name) const { return !targeted || pipeline == name; }
+};
+CompareOverride split_compare_override(const std::string& text);
+/// Every `--set`; throws std::invalid_argument when one names a pipeline not in `pipelines`.
+std::vector<CompareOverride> parse_compare_overrides(const std::vector<std::string>& sets,
+                                                     const std::vector<std::string>& pipelines);
+
+/// Whether a pipeline reads a magnetometer (9D): a csv_source output reading a column mx, my or
+/// mz, or named mag...; false when the config cannot be read (its runs then fail, saying why).
+bool reads_magnetometer(const std::string& config);
+/// BROAD groups of a recording named `name` from trials.json beside it (empty when none).
+std::vector<std::string> broad_groups(const std::string& recording, const std::string& name);
+
+/// A run as compare lays it out: `pipeline` on `recording_path`, its estimate written to
+/// `<out_dir>/<pipeline>__<recording>.csv` (absolute), groups read (a failure to read them is
+/// the run's error: it is then not run).
+CompareRun prepare_compare_run(const std::string& config, const std::string& pipeline,
+                               const std::string& recording_path, const std::string& out_dir,
+                               bool magnetometer);
+/// Runs and scores one prepared run (does nothing when it already has an error): builds its
+/// Graph with the csv_source reading the recording, the csv_sink writing the estimate, every
+/// imu_model reading `<stem>_calibration.yaml` when there is one, and the overrides that apply to
+/// its pipeline. Never throws: a failure is `ok = false` and `error`. Thread safe: graph
+/// construction (plugin scan, dlopen) is serialised by a mutex, running and scoring are not.
+void run_compare(CompareRun& run, const std::vector<CompareOverride>& overrides,
+                 const EvaluationOptions& options);
+
+/// Writes results.md, results.csv and results.json into `out_dir` (created), atomically, from
+/// `runs` in the CLI's order (pipelines in `pipelines` order, recordings in find_recordings
+/// order); returns compare_ranking_text().
+std::string write_compare_report(const std::vector<CompareRun>& runs,
+                                 const std::vector<std::string>& pipelines,
+                                 const std::string& out_dir, const ReportOptions& options);
 
 }  // namespace fusegraph::eval

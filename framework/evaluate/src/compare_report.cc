@@ -1,9 +1,9 @@
-#include "compare_report.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+
+#include "fusegraph/eval/compare.hpp"
 
 namespace fusegraph::eval {
 namespace {
@@ -61,6 +61,10 @@ std::string compare_number(double v, const char* format, const char* missing) {
 
 const std::vector<CompareMetric>& compare_metrics() { return eval::metrics(); }
 
+double compare_value(const CompareRun& r, std::size_t metric) {
+  return r.values.empty() ? compare_metrics()[metric].value(r.result) : r.values[metric];
+}
+
 const CompareMetric& ranked_metric() { return compare_metrics().front(); }
 
 bool heading_metric(const std::string& title) {
@@ -80,7 +84,7 @@ std::vector<CompareMean> compare_means(const std::vector<CompareRun>& runs,
       ++m.runs;
       m.recordings.push_back(r.recording);
       for (std::size_t i = 0; i < metrics.size(); ++i) {
-        const double v = metrics[i].value(r.result);
+        const double v = compare_value(r, i);
         if (std::isfinite(v)) {
           m.values[i] += v;
           ++n[i];
@@ -110,12 +114,11 @@ std::vector<CompareMean> compare_means(const std::vector<CompareRun>& runs,
 
 std::vector<CompareRank> compare_ranking(const std::vector<CompareRun>& runs,
                                          const std::vector<std::string>& pipelines) {
-  const CompareMetric& metric = ranked_metric();
   // recording -> pipeline -> value, finite values of successful runs only.
   std::map<std::string, std::map<std::string, double>> values;
   for (const CompareRun& r : runs) {
     if (!r.ok) continue;
-    const double v = metric.value(r.result);
+    const double v = compare_value(r, 0);
     if (std::isfinite(v)) values[r.recording][r.pipeline] = v;
   }
   std::vector<CompareRank> out;
@@ -174,8 +177,8 @@ std::string compare_csv(const std::vector<CompareRun>& runs,
     } else {
       out += ",,,";
     }
-    for (const CompareMetric& m : metrics) {
-      out += "," + (r.ok ? compare_number(m.value(r.result), "%.9g", "") : std::string());
+    for (std::size_t i = 0; i < metrics.size(); ++i) {
+      out += "," + (r.ok ? compare_number(compare_value(r, i), "%.9g", "") : std::string());
     }
     out += "," + csv_cell(r.config) + "," + csv_cell(r.ok ? r.estimate_path : "") + "," +
            csv_cell(r.truth_path) + "," + compare_number(r.seconds, "%.3f", "") + "," +
@@ -207,7 +210,7 @@ std::string compare_json(const std::vector<CompareRun>& runs, const std::vector<
              ", \"estimate\": " + json_string(r.estimate_path) + ", \"metrics\": {";
       for (std::size_t i = 0; i < metrics.size(); ++i) {
         out += std::string(i ? ", " : "") + json_string(metrics[i].title) + ": " +
-               compare_number(metrics[i].value(r.result), "%.9g", "null");
+               compare_number(compare_value(r, i), "%.9g", "null");
       }
       out += "}";
     } else {
