@@ -33,9 +33,11 @@ void add_sensor(Parameters& out, const char* sensor, const ImuSensorCalibration&
   out.emplace_back(std::string(sensor) + ".residual_rms", s.residual_rms);
 }
 
+}  // namespace
+
 /// The numbers a log produced, named "<sensor>.<channel>.<parameter>" (calibrate mode) or
 /// "<sensor>.<figure>" (noise mode); empty for a failed log.
-Parameters parameters_of(const LogOutcome& r) {
+Parameters summary_parameters(const LogOutcome& r) {
   Parameters out;
   if (!r.ok()) return out;
   if (r.report) {
@@ -58,6 +60,8 @@ Parameters parameters_of(const LogOutcome& r) {
   }
   return out;
 }
+
+namespace {
 
 /// The shortest text that reads back to the same double ("" for NaN: a missing cell).
 std::string number(double v) {
@@ -92,7 +96,7 @@ BatchSummary summarize_batch(const std::vector<LogOutcome>& outcomes) {
   std::map<std::string, std::size_t> column;
   std::vector<Parameters> per_log;
   for (const LogOutcome& r : outcomes) {
-    per_log.push_back(parameters_of(r));
+    per_log.push_back(r.ok() ? r.parameters : Parameters{});
     for (const auto& [name, value] : per_log.back()) {
       if (column.emplace(name, s.parameters.size()).second) s.parameters.push_back(name);
     }

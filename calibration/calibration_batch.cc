@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -81,47 +82,90 @@ ImuNoise noise_from_rest(const ImuLog& log, const CalibrationReport& report) {
   return noise;
 }
 
-LogOutcome run_one(const CalibrationJob& job, const std::string& log_path) {
+LogFigures figures_of(const CalibrationReport& rep) {
+  LogFigures f;
+  f.calibrated = true;
+  f.intervals = rep.intervals;
+  f.multiplier = rep.multiplier;
+  f.accel_rms = rep.calibration.accelerometer.residual_rms;
+  f.gyro_rms = rep.gyro_fit.residual_rms;
+  f.thermal = !rep.calibration.accelerometer.channels.empty() &&
+              rep.calibration.accelerometer.channels[0].thermal_identified;
+  return f;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+LogOutcome calibrate_log(const CalibrationJob& job, const std::string& log_path) {
   LogOutcome out;
   out.log = log_path;
   out.imu = imu_name(job, log_path);
   const auto start = std::chrono::steady_clock::now();
+  const std::filesystem::path folder(job.output);
   try {
     const ImuLog log = load_imu_log(log_path, job.columns);
-    std::filesystem::create_directories(job.output);
     if (job.mode == CalibrationJob::Mode::kNoise) {
       ImuCalibration cal = job.calibration.empty() ? nominal_calibration(job)
                                                    : load_imu_calibration(job.calibration);
       cal.imu = out.imu;
       ImuNoise noise = identify_noise(log, cal);
       noise.created = now_utc();
-      out.output = (std::filesystem::path(job.output) / (out.imu + ".noise.yaml")).string();
-      save_imu_noise(noise, out.output);
+      out.files.push_back({out.imu + ".noise.yaml", format_imu_noise(noise)});
+      out.output = (folder / out.files.back().name).string();
       out.noise = std::move(noise);
     } else {
       CalibrationReport report = calibrate_imu(log, job.options);
       report.calibration.imu = out.imu;
       report.calibration.created = now_utc();
-      out.output = (std::filesystem::path(job.output) / (out.imu + ".yaml")).string();
-      save_imu_calibration(report.calibration, out.output);
+      out.files.push_back({out.imu + ".yaml", format_imu_calibration(report.calibration)});
+      out.output = (folder / out.files.back().name).string();
       if (job.noise_from_rest) {
         ImuNoise noise = noise_from_rest(log, report);
         noise.created = report.calibration.created;
-        out.noise_output = (std::filesystem::path(job.output) / (out.imu + ".noise.yaml")).string();
-        save_imu_noise(noise, out.noise_output);
+        out.files.push_back({out.imu + ".noise.yaml", format_imu_noise(noise)});
+        out.noise_output = (folder / out.files.back().name).string();
         out.noise = std::move(noise);
+      }
+      out.figures = figures_of(report);
+      for (const auto& d : report.dropped) {
+        char note[96];
+        std::snprintf(note, sizeof note, "not static, %.2f-%.2f s: ", d.begin_s, d.end_s);
+        out.notes.push_back(note + d.reason);
       }
       out.report = std::move(report);
     }
+    out.parameters = summary_parameters(out);
   } catch (const std::exception& e) {
     out.error = e.what();
     out.output.clear();
+    out.files.clear();
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = seconds_since(start);
   return out;
 }
 
-}  // namespace
+void write_log_files(const CalibrationJob& job, LogOutcome& outcome) {
+  if (!outcome.ok()) return;
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t written = 0;
+  try {
+    std::filesystem::create_directories(job.output);
+    for (const OutputFile& f : outcome.files) {
+      write_file_atomically((std::filesystem::path(job.output) / f.name).string(), f.text);
+      ++written;
+    }
+  } catch (const std::exception& e) {
+    outcome.error = e.what();
+    outcome.output.clear();
+    if (written == 0) outcome.noise_output.clear();  // as if it failed before naming it
+    outcome.notes.clear();
+  }
+  outcome.seconds += seconds_since(start);
+}
 
 std::vector<LogOutcome> run_calibration_job(const CalibrationJob& job, int workers, bool progress) {
   std::vector<LogOutcome> outcomes(job.logs.size());
@@ -129,7 +173,8 @@ std::vector<LogOutcome> run_calibration_job(const CalibrationJob& job, int worke
   std::mutex print;
   auto work = [&] {
     for (std::size_t i = next++; i < job.logs.size(); i = next++) {
-      outcomes[i] = run_one(job, job.logs[i]);
+      outcomes[i] = calibrate_log(job, job.logs[i]);
+      write_log_files(job, outcomes[i]);
       const std::size_t d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(print);
@@ -159,14 +204,11 @@ std::string summary_table(const std::vector<LogOutcome>& outcomes) {
       ++failed;
       std::snprintf(line, sizeof line, "%-24s %-6s %5s %4s %11s %11s %7s %7.2f  %s\n",
                     r.imu.c_str(), "FAILED", "-", "-", "-", "-", "-", r.seconds, r.error.c_str());
-    } else if (r.report) {
-      const auto& rep = *r.report;
-      const bool thermal = !rep.calibration.accelerometer.channels.empty() &&
-                           rep.calibration.accelerometer.channels[0].thermal_identified;
+    } else if (r.figures.calibrated) {
+      const LogFigures& f = r.figures;
       std::snprintf(line, sizeof line, "%-24s %-6s %5zu %4g %11.2e %11.2e %7s %7.2f  %s\n",
-                    r.imu.c_str(), "ok", rep.intervals, rep.multiplier,
-                    rep.calibration.accelerometer.residual_rms, rep.gyro_fit.residual_rms,
-                    thermal ? "yes" : "fixed0", r.seconds, r.output.c_str());
+                    r.imu.c_str(), "ok", f.intervals, f.multiplier, f.accel_rms, f.gyro_rms,
+                    f.thermal ? "yes" : "fixed0", r.seconds, r.output.c_str());
     } else {
       std::snprintf(line, sizeof line, "%-24s %-6s %5s %4s %11s %11s %7s %7.2f  %s\n",
                     r.imu.c_str(), "ok", "-", "-", "-", "-", "-", r.seconds, r.output.c_str());
@@ -176,6 +218,17 @@ std::string summary_table(const std::vector<LogOutcome>& outcomes) {
   o << outcomes.size() - failed << " of " << outcomes.size() << " logs done, " << failed
     << " failed\n";
   return o.str();
+}
+
+std::string batch_report_text(const std::vector<LogOutcome>& outcomes,
+                              const std::vector<std::string>& summaries) {
+  std::string out = summary_table(outcomes);
+  out += "summary: " + summaries[0] + ", " + summaries[1] + "\n";
+  for (const auto& r : outcomes) {
+    if (!r.noise_output.empty()) out += r.imu + ": noise file " + r.noise_output + "\n";
+    for (const auto& note : r.notes) out += r.imu + ": " + note + "\n";
+  }
+  return out;
 }
 
 }  // namespace fusegraph::calib

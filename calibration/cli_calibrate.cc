@@ -18,20 +18,7 @@ void add_calibrate_command(CLI::App& app, int& status) {
     const int workers = *jobs > 0 ? *jobs : job.jobs;
     const auto outcomes = calib::run_calibration_job(job, workers, show_progress());
     const std::vector<std::string> summaries = calib::write_batch_summary(job, outcomes);
-    if (!quiet()) {
-      std::printf("%s", calib::summary_table(outcomes).c_str());
-      std::printf("summary: %s, %s\n", summaries[0].c_str(), summaries[1].c_str());
-      for (const auto& r : outcomes) {  // what the static detection refused, and why
-        if (!r.noise_output.empty()) {
-          std::printf("%s: noise file %s\n", r.imu.c_str(), r.noise_output.c_str());
-        }
-        if (!r.report) continue;
-        for (const auto& d : r.report->dropped) {
-          std::printf("%s: not static, %.2f-%.2f s: %s\n", r.imu.c_str(), d.begin_s, d.end_s,
-                      d.reason.c_str());
-        }
-      }
-    }
+    if (!quiet()) std::printf("%s", calib::batch_report_text(outcomes, summaries).c_str());
     bool failed = false;
     for (const auto& r : outcomes) {
       if (!r.ok()) {

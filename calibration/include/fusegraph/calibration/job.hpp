@@ -3,7 +3,9 @@
 // errors naming the job file, line and key; relative paths are relative to the job file.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fusegraph/calibration/calibration.hpp"
@@ -32,6 +34,22 @@ CalibrationJob load_calibration_job(const std::string& path);
 /// log's file stem).
 std::string imu_name(const CalibrationJob& job, const std::string& log);
 
+/// A file that a log's calibration writes into the job's output folder: its name there and its
+/// contents.
+struct OutputFile {
+  std::string name;
+  std::string text;
+};
+
+/// The figures of a calibrated log in summary_table() (from its CalibrationReport).
+struct LogFigures {
+  bool calibrated = false;  // calibrate mode (else: noise mode, or failed)
+  std::size_t intervals = 0;
+  double multiplier = 0.0;
+  double accel_rms = 0.0, gyro_rms = 0.0;
+  bool thermal = false;
+};
+
 /// What happened to one log of a batch.
 struct LogOutcome {
   std::string log;
@@ -42,11 +60,25 @@ struct LogOutcome {
   double seconds = 0.0;
   std::optional<CalibrationReport> report;  // calibrate mode
   std::optional<ImuNoise> noise;            // noise mode
+  /// What the batch writes for this log (output, then noise_output), and what the summary and
+  /// the table show of it: enough to write the batch's files without `report` and `noise`, so
+  /// that an outcome can be made on one machine and written on another (the Python package).
+  std::vector<OutputFile> files;
+  std::vector<std::pair<std::string, double>> parameters;  // summarize_batch's, in file order
+  LogFigures figures;
+  std::vector<std::string> notes;  // what the static detection refused ("not static, ...")
   bool ok() const { return error.empty(); }
 };
 
-/// Runs every log of the job on `workers` threads (a failing log is recorded, the others go
-/// on). With `progress`, a one-line counter is redrawn on stderr.
+/// Calibrates one log of the job as the batch does, in memory: `files` holds what would be
+/// written (nothing is). Never throws: a failing log has `error`.
+LogOutcome calibrate_log(const CalibrationJob& job, const std::string& log);
+/// Writes an outcome's files into the job's output folder (created), atomically; a failure to
+/// write becomes the outcome's error. Adds the time it took to `seconds`.
+void write_log_files(const CalibrationJob& job, LogOutcome& outcome);
+
+/// Runs every log of the job on `workers` threads (calibrate_log, then write_log_files; a failing
+/// log is recorded, the others go on). With `progress`, a one-line counter is redrawn on stderr.
 std::vector<LogOutcome> run_calibration_job(const CalibrationJob& job, int workers, bool progress);
 
 /// One table: log, status, intervals, m, residuals, thermal, time (or the error).
@@ -62,10 +94,18 @@ struct BatchSummary {
   std::vector<int> count;         // logs per parameter
 };
 BatchSummary summarize_batch(const std::vector<LogOutcome>& outcomes);
+/// The numbers of one log for the summary, from its report and noise, in file order (what
+/// calibrate_log stores in `parameters`); empty for a failed log.
+std::vector<std::pair<std::string, double>> summary_parameters(const LogOutcome& outcome);
 
 /// Writes summary.csv (a row per log, then rows `mean` and `std`) and summary.yaml (per log and
 /// `across_logs`) into the job's output folder, atomically; returns their paths.
 std::vector<std::string> write_batch_summary(const CalibrationJob& job,
                                              const std::vector<LogOutcome>& outcomes);
+
+/// What `fusegraph calibrate` prints on stdout after a batch: summary_table(), the summary files
+/// (`summaries`, from write_batch_summary), each log's noise file and its notes.
+std::string batch_report_text(const std::vector<LogOutcome>& outcomes,
+                              const std::vector<std::string>& summaries);
 
 }  // namespace fusegraph::calib
