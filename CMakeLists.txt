@@ -58,12 +58,16 @@ endif()
 
 set(FUSEGRAPH_IN_TREE ON)
 include(cmake/FusegraphPlugin.cmake)
+include(cmake/FusegraphPython.cmake)  # option FUSEGRAPH_BUILD_PYTHON (framework/python)
 
 add_subdirectory(framework)  # engine, math, io, simulate, evaluate, cli (framework/README.md)
 if(FUSEGRAPH_BUILD_CALIBRATION)
   add_subdirectory(calibration)  # a tool like simulate and evaluate, kept at the top level
 endif()
 add_subdirectory(plugins)
+if(FUSEGRAPH_BUILD_PYTHON)
+  add_subdirectory(framework/python)  # the Python package; needs evaluate and calibration
+endif()
 
 # `cmake --build build --target app`: what the main job needs (README command 1, scripts/demo):
 # the CLI and every plugin module, without the tests and benchmarks.

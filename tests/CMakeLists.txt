@@ -1,6 +1,7 @@
 # GoogleTest suites, one folder per layer or component, mirroring the code:
 #   engine/  math/  io/  plugins/<plugin>/  simulate/  evaluate/  calibration/   unit tests
 #   integration/                     end to end: the built CLI, the install, the seed's claims
+#   python/                          pytest files of the Python package (framework/python)
 #   support/                         scaffolding shared with bench/ (added by the top level)
 # Test files are named <what>_test.cc.
 include(GoogleTest)
@@ -42,4 +43,7 @@ endif()
 add_subdirectory(fuzz)  # the fuzz harnesses' replay tests (and, with FUSEGRAPH_FUZZ, the fuzzers)
 if(FUSEGRAPH_BUILD_INTEGRATION_TESTS)
   add_subdirectory(integration)
+endif()
+if(FUSEGRAPH_BUILD_PYTHON)
+  add_subdirectory(python)  # pytest files of the Python package (label python)
 endif()
