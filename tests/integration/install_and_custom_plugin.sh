@@ -56,3 +56,29 @@ for k, row in enumerate(rows):
 assert worst < 1e-12, worst
 print(f"custom plugin output matches the closed form (max error {worst:.1e})")
 PY
+
+# The installed Python package (when built: FUSEGRAPH_BUILD_PYTHON), imported by Debian's python3
+# from the prefix: it loads the installed libfusegraph and plugins, not the build tree's, and runs
+# the same pipeline with the custom plugin, in memory, to the same numbers as the installed CLI.
+core=$(find "$work/prefix" -path '*/dist-packages/fusegraph/_core*.so' | head -n 1)
+if [ -n "$core" ]; then
+  python=${FUSEGRAPH_PYTHON:-/usr/bin/python3}
+  PYTHONPATH=$(dirname "$(dirname "$core")") FUSEGRAPH_PLUGIN_PATH="$work/example" \
+    "$python" - "$work" <<'PY'
+import os, sys
+import fusegraph
+work = sys.argv[1]
+prefix = os.path.join(work, "prefix")
+assert fusegraph.__file__.startswith(prefix), fusegraph.__file__
+types = {t["type"]: t for t in fusegraph.plugins()}
+assert types["csv_source"]["origin"].startswith(prefix), types["csv_source"]["origin"]
+assert "alpha" in {p["name"] for p in types["complementary_filter"]["parameters"]}
+data = fusegraph.read_csv(os.path.join(work, "in.csv"))
+mine = fusegraph.run(os.path.join(work, "pipeline.yaml"), data=data)["out"]
+cli = fusegraph.read_csv(os.path.join(work, "out.csv"))
+assert mine.equals(cli), (mine, cli)
+print(f"installed Python package: {len(types)} node types, in-memory run equals the CLI's")
+PY
+else
+  echo "no Python package installed (FUSEGRAPH_BUILD_PYTHON=OFF): its check skipped"
+fi
