@@ -10,7 +10,8 @@ import pytest
 
 REPO = pathlib.Path(os.environ.get("FUSEGRAPH_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 CLI = pathlib.Path(os.environ.get("FUSEGRAPH_CLI", REPO / "build" / "bin" / "fusegraph"))
-DATA = pathlib.Path(os.environ.get("FUSEGRAPH_SHARED_DATA_DIR", REPO.parent / "shared" / "data"))
+DATA = pathlib.Path(os.environ.get("FUSEGRAPH_SHARED_DATA_DIR",
+                                   REPO.parent / "shared" / "data")).resolve()
 BROAD = DATA / "broad"
 # Two dev BROAD trials (as the C++ tests use them: a slow and a fast rotation).
 TRIALS = ["02_undisturbed_slow_rotation_B.csv.gz", "07_undisturbed_fast_rotation_B.csv.gz"]

@@ -1,6 +1,7 @@
 """calibration_job, calibrate_log and calibrate_report against `fusegraph calibrate` on the
 shipped imucal job (configs/calibration/imucal.yaml), with a second, broken log."""
 
+import os
 import pathlib
 import re
 
@@ -40,7 +41,7 @@ def jobs(tmp_path, imucal_log):
 def test_calibration_job(jobs):
     _, job, log, bad = jobs
     j = fusegraph.calibration_job(str(job))
-    assert j["logs"] == [str(log), str(bad)]
+    assert j["logs"] == [os.path.normpath(log), os.path.normpath(bad)]
     assert j["output"] == str(job.parent / "out")
     assert j["imu"] == ["imucal_annotated_session", "imucal_broken"]
     assert j["jobs"] == 2 and j["mode"] == "calibrate"

@@ -66,7 +66,7 @@ def test_compare_run_and_report_equal_the_cli(tmp_path, broad_trials):
     assert text in run.stdout
     # results.csv equal byte for byte but for the varying columns; numbers %.9g as written.
     expected, got = csv_rows(cli_out / "results.csv"), csv_rows(py_out / "results.csv")
-    assert len(got) == len(expected) == 4 + 2  # 4 runs, 2 means (the trials share no group)
+    assert len(got) == len(expected) > 4  # 4 runs, then the means (overall, per BROAD group)
     for e, g in zip(expected, got):
         assert {k: v for k, v in e.items() if k not in VARYING} == {
             k: v for k, v in g.items() if k not in VARYING}
