@@ -139,11 +139,10 @@ std::string compare_markdown(const std::vector<CompareRun>& runs,
            " | " + (r.ok ? "ok" : "FAILED") + " | " +
            (r.ok ? std::to_string(r.result.counted - r.result.missing_estimate) : "") + " |";
     for (const std::size_t i : columns.shown) {
-      out +=
-          " " +
-          (r.ok ? metric_cell(compare_value(r, i), metrics[i].title, r.magnetometer, options)
-                : std::string("–")) +
-          " |";
+      out += " " +
+             (r.ok ? metric_cell(compare_value(r, i), metrics[i].title, r.magnetometer, options)
+                   : std::string("–")) +
+             " |";
     }
     out += "\n";
   }
