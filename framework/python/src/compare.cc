@@ -154,6 +154,7 @@ py::dict compare_run(const std::string& config, const std::string& recording,
   {
     py::gil_scoped_release release;
     std::vector<eval::CompareOverride> parsed;
+    parsed.reserve(overrides.size());
     for (const std::string& o : overrides) parsed.push_back(eval::split_compare_override(o));
     eval::EvaluationOptions options;
     if (nis_dof) options.nis_dof = *nis_dof;

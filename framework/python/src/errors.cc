@@ -9,6 +9,8 @@ void bind_errors(py::module_& m) {
   config_error.doc() =
       "A configuration error (a ValueError): `file`, `line`, `column` (0 = unknown), `key` "
       "(e.g. 'nodes.imu.params.path') and `message` (the full text, 'file:line: key: ...').";
+  // By value: pybind11's ExceptionTranslator is void (*)(std::exception_ptr).
+  // NOLINTNEXTLINE(performance-unnecessary-value-param)
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
