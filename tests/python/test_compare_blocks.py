@@ -5,6 +5,8 @@ import csv
 import json
 import os
 
+import pytest
+
 import fusegraph
 from conftest import REPO, TRIALS, cli
 
@@ -121,6 +123,12 @@ def test_bad_recording_is_a_failed_row_naming_the_file(tmp_path):
     assert row["status"] == "failed"
     assert "broken.csv" in row["error"]
     assert row["incl RMSE"] is None and row["samples"] is None and row["estimate"] == ""
+    # The error compare records for the same file.
+    run = cli("compare", CONFIGS[0], "--data", bad, "--out", tmp_path / "cli", check=False)
+    assert run.returncode == 1
+    (cli_row,) = csv_rows(tmp_path / "cli" / "results.csv")[:1]
+    assert cli_row["status"] == "failed"
+    assert cli_row["error"] == row["error"].replace("\n", " ").replace("|", " ")
     missing = fusegraph.compare_run(CONFIGS[0], str(tmp_path / "gone.csv"), pipeline="p",
                                     out_dir=str(tmp_path / "out"))
     assert missing["status"] == "failed" and "gone.csv" in missing["error"]
@@ -137,3 +145,15 @@ def test_compare_dataframe_equals_results_csv(tmp_path, broad_trials):
         assert row["pipeline"] == e["pipeline"] and row["recording"] == e["recording"]
         assert "%.9g" % row["incl RMSE"] == e["incl RMSE"]
     assert list(frame.columns) == list(expected[0].keys())
+    # The DataFrame's records (NaN for missing) back through compare_report: the same files.
+    names = fusegraph.compare_pipeline_names(CONFIGS)
+    fusegraph.compare_report(frame.sample(frac=1, random_state=1).to_dict("records"),
+                             str(tmp_path / "again"), pipelines=names,
+                             recordings=fusegraph.find_recordings(broad_trials))
+    for name in ["results.csv", "results.md", "results.json"]:
+        assert (tmp_path / "again" / name).read_bytes() == (tmp_path / "py" / name).read_bytes()
+    with pytest.raises(TypeError):
+        fusegraph.compare_report([1], str(tmp_path / "bad"))
+    with pytest.raises(ValueError, match="status"):
+        fusegraph.compare_report([{"pipeline": "p", "recording": "r", "status": "?"}],
+                                 str(tmp_path / "bad"))
