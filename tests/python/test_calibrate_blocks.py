@@ -13,9 +13,9 @@ from conftest import REPO, cli
 JOB = REPO / "configs" / "calibration" / "imucal.yaml"
 
 
-def job_copy(folder, log, extra_logs=()):
-    """The shipped job with absolute logs and its output in `folder`/out."""
-    text = JOB.read_text()
+def job_copy(folder, log, extra_logs=(), extra=""):
+    """The shipped job with absolute logs and its output in `folder`/out (and `extra` lines)."""
+    text = JOB.read_text() + extra
     logs = ", ".join(f'"{p}"' for p in [log, *extra_logs])
     text = re.sub(r"^logs: .*$", f"logs: [{logs}]", text, flags=re.M)
     text = re.sub(r"^output: .*$", f'output: "{folder / "out"}"', text, flags=re.M)
@@ -99,3 +99,22 @@ def test_batch_calibrate(jobs):
     assert pathlib.Path(result["logs"][0]["output"]).exists()
     assert pathlib.Path(result["summary_csv"]).exists()
     assert "1 of 2 logs done, 1 failed" in result["text"]
+
+
+def test_noise_from_rest_files_equal_the_cli(tmp_path, imucal_log):
+    extra = "noise_from_rest: true\n"
+    cli_job = job_copy(tmp_path / "cli", imucal_log, extra=extra)
+    py_job = job_copy(tmp_path / "py", imucal_log, extra=extra)
+    run = cli("calibrate", cli_job, check=False)
+    assert run.returncode == 0, run.stderr
+    outcome = fusegraph.calibrate_log(str(py_job), str(imucal_log))
+    assert outcome["status"] == "ok", outcome["error"]
+    assert sorted(outcome["files"]) == ["imucal.noise.yaml", "imucal.yaml"]
+    assert outcome["noise_output"] == str(py_job.parent / "out" / "imucal.noise.yaml")
+    text = fusegraph.calibrate_report(str(py_job), [outcome])
+    for name in outcome["files"]:
+        assert without_created((py_job.parent / "out" / name).read_bytes()) == without_created(
+            (cli_job.parent / "out" / name).read_bytes()), name
+    assert (py_job.parent / "out" / "summary.csv").read_bytes() == (
+        cli_job.parent / "out" / "summary.csv").read_bytes()
+    assert "imucal: noise file " + str(py_job.parent / "out" / "imucal.noise.yaml") in text
