@@ -6,6 +6,7 @@ ValueError with ``file``, ``line``, ``column``, ``key`` and ``message``).
 """
 
 from . import _core
+from ._core import __version__
 from ._core import (
     ConfigError,
     calibrate_log,
@@ -21,6 +22,7 @@ from .pipeline import Pipeline
 from .tables import read_csv, run
 
 __all__ = [
+    "__version__",
     "ConfigError",
     "Pipeline",
     "calibrate",
