@@ -33,14 +33,16 @@ set_target_properties(fusegraph_python PROPERTIES
   BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
   INSTALL_RPATH "$ORIGIN/${_to_lib}")
 
-# The .py files, copied at build time (edit one and rebuild to update the package).
-file(GLOB _py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fusegraph/*.py)
+# The .py files, subpackages (fusegraph.distributed) included, copied at build time (edit one and
+# rebuild to update the package).
+file(GLOB_RECURSE _py_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/fusegraph
+  ${CMAKE_CURRENT_SOURCE_DIR}/fusegraph/*.py)
 set(_copied)
-foreach(_f ${_py_files})
-  get_filename_component(_name ${_f} NAME)
+foreach(_name ${_py_files})
   add_custom_command(OUTPUT ${FUSEGRAPH_PYTHON_PACKAGE_DIR}/${_name}
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_f} ${FUSEGRAPH_PYTHON_PACKAGE_DIR}/${_name}
-    DEPENDS ${_f} VERBATIM)
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/fusegraph/${_name}
+            ${FUSEGRAPH_PYTHON_PACKAGE_DIR}/${_name}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fusegraph/${_name} VERBATIM)
   list(APPEND _copied ${FUSEGRAPH_PYTHON_PACKAGE_DIR}/${_name})
 endforeach()
 add_custom_target(fusegraph_python_files ALL DEPENDS ${_copied})
@@ -49,4 +51,5 @@ get_property(_fusegraph_plugins GLOBAL PROPERTY FUSEGRAPH_PLUGIN_MODULES)
 add_custom_target(python DEPENDS fusegraph_python fusegraph_python_files ${_fusegraph_plugins})
 
 install(TARGETS fusegraph_python LIBRARY DESTINATION ${FUSEGRAPH_PYTHON_INSTALL_DIR}/fusegraph)
-install(FILES ${_py_files} DESTINATION ${FUSEGRAPH_PYTHON_INSTALL_DIR}/fusegraph)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/fusegraph/ DESTINATION ${FUSEGRAPH_PYTHON_INSTALL_DIR}/fusegraph
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
