@@ -113,6 +113,17 @@ def test_local_cluster_equals_cli(reference, local_cluster, tmp_path):
 
 
 @needs_broad
+def test_a_second_batch_on_the_same_client_runs_again(local_cluster, tmp_path):
+    """Two batches that differ only in an override, on one client, give their own rows (the
+    tasks are not taken for the earlier batch's)."""
+    trial = os.path.join(BROAD, "07_undisturbed_fast_rotation_B.csv.gz")
+    whole = distributed.compare(CONFIGS[:1], [trial], client=local_cluster)
+    short = distributed.compare(CONFIGS[:1], [trial], client=local_cluster,
+                                overrides=["imu.stop=60"])
+    assert whole["samples"].iloc[0] > short["samples"].iloc[0] > 0
+
+
+@needs_broad
 def test_killed_worker_is_retried_and_the_batch_completes(reference, local_cluster, tmp_path):
     _, rows, _ = reference
     pids = local_cluster.run(os.getpid)

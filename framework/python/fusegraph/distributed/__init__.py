@@ -35,18 +35,15 @@ import os
 import sys
 import tempfile
 import time
+import uuid
 
+from fusegraph import _core
 from fusegraph.distributed import _tasks
 
 __all__ = ["compare", "calibrate", "COMPARE_COLUMNS"]
 
 # results.csv's columns (framework/evaluate/COMPARE.md), the DataFrame's columns.
-COMPARE_COLUMNS = [
-    "pipeline", "recording", "status", "samples", "missing_estimate", "unmatched_rows",
-    "incl RMSE", "head RMSE", "total RMSE", "roll RMSE", "roll max", "pitch RMSE", "pitch max",
-    "yaw RMSE", "yaw max", "QRI prec", "QRI recall", "QRI F1", "mean NIS", "NIS in 95%",
-    "config", "estimate", "truth", "seconds", "error", "sensors",
-]
+COMPARE_COLUMNS = list(_core.compare_columns())
 
 
 @contextlib.contextmanager
@@ -104,17 +101,6 @@ def _gather(client, futures, progress):
     return outcomes
 
 
-def _check_overrides(overrides, pipelines):
-    """The CLI's usage error: a `PIPELINE:` prefix (a ':' before the '=') naming no pipeline."""
-    for text in overrides:
-        head = text.split("=", 1)[0]
-        if ":" in head:
-            name = head.split(":", 1)[0]
-            if name not in pipelines:
-                raise ValueError("--set %s: no pipeline %r (the pipelines: %s)" % (
-                    text, name, ", ".join(pipelines)))
-
-
 def _write_atomically(path, data):
     tmp = "%s.tmp.%d" % (path, os.getpid())
     with open(tmp, "wb") as f:
@@ -138,10 +124,14 @@ def compare(configs, recordings, client=None, overrides=(), *, out_dir=None, nis
 
     import fusegraph
 
+    if isinstance(overrides, str):
+        raise TypeError("overrides: a list of '[PIPELINE:]node.param=value', not one string")
+    if isinstance(recordings, (str, os.PathLike)):
+        recordings = [recordings]
     configs = [os.fspath(c) for c in configs]
     overrides = [str(o) for o in overrides]
     names = fusegraph.compare_pipeline_names(configs)
-    _check_overrides(overrides, names)
+    _core.check_compare_overrides(overrides, names)  # the CLI's usage error, before anything runs
     recordings = fusegraph.find_recordings([os.fspath(r) for r in recordings])
     keep = out_dir is not None
     out = os.fspath(out_dir) if keep else tempfile.mkdtemp(prefix="fusegraph-compare-")
@@ -152,13 +142,15 @@ def compare(configs, recordings, client=None, overrides=(), *, out_dir=None, nis
             if send_data:
                 for recording in recordings:
                     payloads[recording] = dask.scatter(_tasks.read_payload(recording))
+            # Each task gets a key of its own: the scheduler hands back a finished task's result
+            # for a key it still holds, so a batch reusing keys could get an earlier batch's rows.
             futures, runs = [], []
             for config, name in zip(configs, names):
                 for recording in recordings:
                     futures.append(dask.submit(
                         _tasks.compare_task, config, recording, name, overrides, out, nis_dof,
                         payloads.get(recording), pure=False, retries=retries,
-                        key="compare-%s-%d" % (name, len(futures))))
+                        key="compare-%s-%s" % (name, uuid.uuid4().hex)))
                     runs.append((config, name, recording))
             done = _gather(dask, futures, _Progress("compare", len(futures), progress))
         rows = []
@@ -208,7 +200,8 @@ def calibrate(jobs, client=None, *, progress=None, retries=2):
         for job in jobs:
             for log, imu in zip(described[job]["logs"], described[job]["imu"]):
                 futures.append(dask.submit(_tasks.calibrate_task, job, log, pure=False,
-                                           retries=retries, key="calibrate-%d" % len(futures)))
+                                           retries=retries,
+                                           key="calibrate-%s" % uuid.uuid4().hex))
                 tasks.append((job, log, imu))
         done = _gather(dask, futures, _Progress("calibrate", len(futures), progress))
     outcomes = {job: [] for job in jobs}
