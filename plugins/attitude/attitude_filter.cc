@@ -18,7 +18,9 @@ bool within(const Eigen::Vector3d& v, double bound) {
 }  // namespace
 
 AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
-    : params_(params), rest_(params.rest) {
+    : params_(params),
+      rest_(params.rest),
+      shock_(params.shock_accel, params.shock_width, params.quasi_static_min, params.gravity) {
   const double tau2 = params_.tau_acc * params_.tau_acc;
   // ω_n = √2/τ  ⇒  r_c = g² q_ε / ω_n⁴ = g² q_ε τ⁴ / 4   (eq. 3)
   r_c_ = params_.gravity * params_.gravity * params_.gyro_noise * params_.gyro_noise * tau2 * tau2 /
@@ -33,6 +35,7 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
 void AttitudeFilter::reset() {
   clear_state();
   reacquisitions_ = recoveries_ = frozen_ = spikes_ = 0;
+  shock_.reset();
   have_raw_ = false;
   repeat_time_ = 0.0;
 }
@@ -320,6 +323,18 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
     }
     last_accel_world_ = accel_world;
     have_last_accel_ = true;
+    // A shock (shock_accel, shock_width): once quasi-static evidence has held quasi_static_min
+    // after it, θ² on the tilt variances and the velocity bound² on the velocity variances
+    // (ALGORITHM §13.5: a bounded inflation on a debounced return to quasi-static).
+    if (shock_.update(*accel, gyro - bias_, dt, accel_world,
+                      quasi_static_evidence || quasi_static(gyro, *accel))) {
+      const double grow = shock_.rotation() * shock_.rotation();
+      const double dv2 = shock_.velocity() * shock_.velocity();
+      for (int i = 0; i < 2; ++i) {
+        p_.ee(i, i) = std::min(p_.ee(i, i) + grow, tilt_cap_);
+        p_.vv(i, i) += dv2;
+      }
+    }
     interval_has_accel_ = true;
     use = SampleUse::kUpdated;
   }

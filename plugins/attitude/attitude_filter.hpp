@@ -53,6 +53,7 @@
 
 #include "error_covariance.hpp"
 #include "fusegraph/math/rest_detector.hpp"
+#include "fusegraph/math/shock_detector.hpp"
 
 namespace fusegraph::attitude {
 
@@ -90,6 +91,14 @@ struct AttitudeFilterParams {
   // samples is 6.7 rad/s, in the tapping trial): when the next sample shows it, the outlier's
   // rotation is replaced by that of the neighbours' mean. 0 = off.
   double gyro_spike = 10.0;
+  // m/s²: a mechanical shock, a pulse of | ‖a‖ − g | peaking beyond what the body's motion
+  // gives (a walking heel strike peaks near 3 g) and at most shock_width wide at half that
+  // height (ShockDetector). The rotation the gyro reported through it, θ, is not trusted and
+  // the velocity its specific force added, Δv, is no motion of the model: θ² is added to each
+  // tilt variance (capped at tilt_sigma_max), Δv² to each velocity variance, so the loop takes
+  // the tilt back from the accelerometer at once instead of over τ. 0 = off.
+  double shock_accel = 5.0 * 9.80665;
+  double shock_width = 0.05;          // s: a wider pulse is motion (dev BROAD's are ≥ 81 ms wide)
   double correction_interval = 0.02;  // s: P is propagated and corrected at most this often
   double gravity = 9.81;              // m/s²
   double accel_max = 160.0;           // m/s²: a larger |a_i| is saturated or absurd: no update
@@ -162,6 +171,8 @@ class AttitudeFilter {
   std::int64_t frozen() const { return frozen_; }
   /// One-sample gyro outliers replaced (gyro_spike).
   std::int64_t spikes() const { return spikes_; }
+  /// Shocks that grew the tilt covariance (shock_accel).
+  std::int64_t shocks() const { return shock_.shocks(); }
 
  private:
   void clear_state();
@@ -186,6 +197,7 @@ class AttitudeFilter {
   double r_c_ = 0.0;                                                      // (m/s)²·s, eq. (3)
   double q_tilt_ = 0.0, tilt_cap_ = 0.0, q_bias_ = 0.0, bias_cap_ = 0.0;  // from params_
   RestDetector rest_;
+  ShockDetector shock_;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d velocity_ = Eigen::Vector2d::Zero();

@@ -78,6 +78,15 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
                           "which agree to half of it, is an outlier: its rotation is replaced by "
                           "theirs (0 = off)",
                           Check::nonnegative(), "rad/s");
+  c.shock_accel = p.number("shock_accel", c.shock_accel,
+                           "a shock: a pulse of | ‖a‖ − g | peaking beyond this (walking: ≤ 3 g), "
+                           "at most shock_width_s wide at half height; the rotation the gyro "
+                           "reported through it grows the tilt variance (0 = off)",
+                           Check::nonnegative(), "m/s²");
+  c.shock_width = p.number("shock_width_s", c.shock_width,
+                           "a shock's pulse is at most this wide at half its height (a collision); "
+                           "a wider one is the body's motion",
+                           Check::positive(), "s");
   c.max_gap = p.number("max_gap_s", c.max_gap,
                        "a longer stamp gap is not bridged with the gyro: the tilt is re-acquired",
                        Check::positive(), "s");

@@ -1,5 +1,6 @@
 #include "ekf_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -9,6 +10,15 @@
 namespace fusegraph::ekf {
 
 namespace {
+// A shock's bounds wait for quasi-static evidence (ShockDetector; attitude_filter's defaults),
+// the filter predicting only meanwhile; without it for kShockMaxWait they are dropped and the
+// updates resume (the gyro alone drifts little over that long; dev BROAD's hand-held tapping
+// trial seldom comes to quasi-static between its taps).
+constexpr double kQuasiStaticAccel = 0.5;  // m/s²: | ‖a‖ − g | below this
+constexpr double kQuasiStaticGyro = 0.5;   // rad/s: ‖ω − b‖ below this
+constexpr double kQuasiStaticMin = 0.5;    // s: held this long
+constexpr double kShockMaxWait = 2.0;      // s
+
 bool usable_accel(const InputPort<3>& a, double accel_max) {
   if (!a.valid()) return false;
   const auto v = a.value();
@@ -64,6 +74,7 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
         p.numbers("initial_bias", {0.0, 0.0, 0.0}, "orientation: initial gyro bias", {}, "rad/s");
     if (b0.size() != 3) p.fail("initial_bias", "expected 3 numbers");
     s.initial_bias = Eigen::Vector3d(b0[0], b0[1], b0[2]);
+    gravity_ = s.gravity;
     orientation_ = std::make_unique<OrientationEkf>(s);
   }
   if (six_state_ || describing) {
@@ -85,6 +96,7 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
     switch_inputs_ =
         p.boolean("switch_inputs", false,
                   "six_state: declare flag inputs gamma_theta, gamma_d (else both on)");
+    if (six_state_) gravity_ = s.gravity;
     six_ = std::make_unique<SixStateEkf>(s);
   }
   // Sensor range (issue 13 item 1, as hybrid_filter's): one gyro sample of 1e154 rad/s was
@@ -105,6 +117,22 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
                       "readings bit-identical on every gyro and accelerometer channel this long "
                       "are a frozen sensor: skipped like missing gyro samples (0 = off)",
                       Check::nonnegative(), "s");
+  gyro_spike_ = p.number("gyro_spike", 10.0,
+                         "one-sample gyro outlier: a reading more than this (any axis) from the "
+                         "mean of its two neighbours, which agree to half of it, adds its rotation "
+                         "to the tilt variance (0 = off)",
+                         Check::nonnegative(), "rad/s");
+  const double shock_accel =
+      p.number("shock_accel", 5.0 * 9.80665,
+               "a shock: a pulse of | ‖a‖ − g | peaking beyond this (walking: ≤ 3 g), at most "
+               "shock_width_s wide at half height; the rotation through it grows the roll and "
+               "pitch variances (0 = off)",
+               Check::nonnegative(), "m/s²");
+  const double shock_width = p.number("shock_width_s", 0.05,
+                                      "a shock's pulse is at most this wide at half its height "
+                                      "(a collision); a wider one is the body's motion",
+                                      Check::positive(), "s");
+  shock_ = ShockDetector(shock_accel, shock_width, kQuasiStaticMin, gravity_, kShockMaxWait);
   if (describing) six_state_ = false;
   const int m = six_state_ ? 4 : 2;
   ports.input("gyro", types::kVector3, gyro_in_, "body rate ω, rad/s");
@@ -134,6 +162,10 @@ void ExtendedKalmanFilterNode::reset() {
   have_raw_ = false;
   repeat_time_ = 0.0;
   frozen_ = 0;
+  shock_.reset();
+  spike_history_ = 0;
+  skipped_run_ = 0;
+  spikes_ = lost_rows_ = shock_samples_ = 0;
   gyro_missing_ = accel_missing_ = 0;
 }
 
@@ -160,7 +192,36 @@ void ExtendedKalmanFilterNode::invalidate_update_outputs(double time) {
   nis_out_.invalidate(time);
 }
 
-void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
+double ExtendedKalmanFilterNode::fault_variance(const Eigen::Vector3d& gyro,
+                                                const Eigen::Vector3d& rate, double dt, double lost,
+                                                bool regular) {
+  double variance = 0.0;
+  // One-sample outlier (as attitude_filter's gyro_spike): ω_k far from the mean of ω_{k−1} and
+  // ω_{k+1}, which agree; its excursion e was integrated over dt_k: θ = ‖e‖·dt_k.
+  if (!regular) spike_history_ = 0;
+  if (gyro_spike_ > 0.0 && spike_history_ >= 2) {
+    const Eigen::Vector3d excursion = spike_cur_ - 0.5 * (spike_prev_ + gyro);
+    if (excursion.cwiseAbs().maxCoeff() > gyro_spike_ &&
+        (gyro - spike_prev_).cwiseAbs().maxCoeff() <= 0.5 * gyro_spike_) {
+      const double theta = excursion.norm() * spike_dt_;
+      variance += theta * theta;
+      ++spikes_;
+    }
+  }
+  spike_prev_ = spike_cur_;
+  spike_cur_ = gyro;
+  spike_dt_ = dt;
+  spike_history_ = std::min(2, spike_history_ + 1);
+  // Time lost to skipped rows, bridged with this sample's rate: up to that rotation unmodelled.
+  const double theta_lost = rate.norm() * lost;
+  variance += theta_lost * theta_lost;
+  return variance;
+}
+
+void ExtendedKalmanFilterNode::step(const Tick& tick) {
+  // Rows the clock source dropped (a clock set back) took their time and rotation with them,
+  // though the next stamp may follow the last one regularly (Tick::dropped).
+  skipped_run_ += tick.dropped;
   // Time from the gyro port's stamps: repeated, backward or non-finite stamps are skipped
   // (outputs as they were) and counted.
   // A missing gyro sample (invalid, not finite or beyond gyro_max) is not propagated with the
@@ -185,6 +246,7 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
   }
   if (!gyro_ok) {
     ++gyro_missing_;
+    spike_history_ = 0;
     const double t = std::isfinite(gyro_in_.stamp()) ? gyro_in_.stamp() : clock_.stamp();
     if (ready_ && std::isfinite(t) && t > clock_.stamp()) {
       if (six_state_) {
@@ -196,29 +258,66 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
     return;
   }
   const SampleClock::Step tick_step = clock_.tick(gyro_in_.stamp());
-  if (!SampleClock::accepted(tick_step)) return;
-  const double dt = clock_.dt(), median = clock_.median_dt();
-  const bool long_gap = tick_step == SampleClock::Step::kLongGap;
+  if (!SampleClock::accepted(tick_step)) {
+    ++skipped_run_;
+    return;
+  }
+  const double median = clock_.median_dt();
+  // Rows skipped for their stamps (by the source or here) took at least a median period each;
+  // the dt spans them (a stamp that follows the last one regularly would lose their time; one
+  // after malformed rows spans them already).
+  double dt = clock_.dt();
+  if (skipped_run_ > 0) dt = std::max(dt, static_cast<double>(skipped_run_ + 1) * median);
+  const double lost = dt - clock_.dt();
+  lost_rows_ += skipped_run_;
+  skipped_run_ = 0;
+  const bool long_gap = tick_step == SampleClock::Step::kLongGap || dt > max_gap_s_;
   last_gyro_ = gyro_in_.value();
-  const bool accel_ok = usable_accel(accel_in_, accel_max_);
+  bool accel_ok = usable_accel(accel_in_, accel_max_);
   if (!accel_ok) ++accel_missing_;
+  // Fault events (see the header): the tilt variance they add, before this sample's update.
+  const Eigen::Vector3d rate =
+      six_state_ ? last_gyro_ : Eigen::Vector3d(last_gyro_ - orientation_->bias());
+  double variance = 0.0;
+  if (!long_gap) {
+    variance = fault_variance(last_gyro_, rate, dt, lost,
+                              tick_step == SampleClock::Step::kRegular && lost == 0.0);
+  } else {
+    spike_history_ = 0;
+  }
+  if (accel_in_.valid() && accel_in_.value().allFinite()) {
+    const Eigen::Vector3d a = accel_in_.value();
+    const bool quasi_static =
+        std::abs(a.norm() - gravity_) < kQuasiStaticAccel && rate.norm() < kQuasiStaticGyro;
+    if (shock_.update(a, rate, dt, Eigen::Vector2d::Zero(), quasi_static)) {
+      variance += shock_.rotation() * shock_.rotation();
+    }
+  }
+  // From a pulse until the hand-over the accelerometer is no tilt reference (it rings, the body
+  // reacts): predict only, so that neither the tilt nor the bias learns from it.
+  if (accel_ok && shock_.pending()) {
+    accel_ok = false;
+    ++shock_samples_;
+  }
   const Eigen::Vector3d accel =
       accel_ok ? Eigen::Vector3d(accel_in_.value()) : Eigen::Vector3d::Zero();
   bool ready = false, updated = false;
   if (six_state_) {
-    Eigen::Vector2d rate = Eigen::Vector2d::Zero();
+    Eigen::Vector2d tilt_rate = Eigen::Vector2d::Zero();
     bool rate_ok = false;
     if (tilt_rate_input_ && tilt_rate_in_.valid() && tilt_rate_in_.value().allFinite()) {
-      rate = tilt_rate_in_.value();
+      tilt_rate = tilt_rate_in_.value();
       rate_ok = true;
     }
     const bool g_theta = switch_inputs_ ? gamma_theta_in_.on() : true;
     const bool g_d = switch_inputs_ ? gamma_d_in_.on() : true;
-    ready =
-        six_->step(last_gyro_, accel, accel_ok, rate, rate_ok, g_theta, g_d, dt, median, long_gap);
+    six_->inflate_tilt(variance);
+    ready = six_->step(last_gyro_, accel, accel_ok, tilt_rate, rate_ok, g_theta, g_d, dt, median,
+                       long_gap);
     updated = ready && six_->last_mask() != 0 && six_->filter().last_update_ok();
     if (ready) publish(*six_, six_->eta(), updated, clock_.stamp());
   } else {
+    orientation_->inflate_tilt(variance);
     ready = orientation_->step(last_gyro_, accel, accel_ok, dt, median, long_gap);
     updated = ready && orientation_->updated();
     if (ready) publish(*orientation_, orientation_->bias(), updated, clock_.stamp());
@@ -237,6 +336,16 @@ void ExtendedKalmanFilterNode::step(const Tick& /*tick*/) {
 void ExtendedKalmanFilterNode::report(Report& r) const {
   if (frozen_ > 0) {
     r.count("frozen sensor", frozen_, "readings repeated for stuck_s: skipped (in gyro_missing)");
+  }
+  if (spikes_ > 0) {
+    r.count("gyro outliers", spikes_, "one sample beyond gyro_spike: tilt variance grown");
+  }
+  if (shock_.shocks() > 0) {
+    r.count("shocks", shock_.shocks(), "beyond shock_accel, narrow: tilt variance grown");
+    r.count("shock samples", shock_samples_, "from a pulse to quasi-static again: predict only");
+  }
+  if (lost_rows_ > 0) {
+    r.count("rows lost to stamps", lost_rows_, "skipped for their stamps: time spanned");
   }
   r.count("gyro_missing", gyro_missing_,
           "invalid/non-finite gyro or beyond gyro_max: last good sample held");

@@ -31,6 +31,15 @@
 // run of them longer than max_gap_s re-initialises roll and pitch; an accelerometer sample that is
 // invalid, not finite, zero or beyond accel_max is a missing measurement (counted: accel_missing;
 // predict only). Pitch is held at |θ2| ≤ 89° (counted: pitch_clamped). The outputs are never NaN.
+// Fault events (ALGORITHM §13 lessons 3, 5; issue 13 item 3): the constant-gain steady state
+// undoes a rotation the gyro did not measure in 5–10 s, so an event that leaves one adds its
+// bound θ² to the roll and pitch variances (the bias block untouched), and the accelerometer
+// takes the tilt back at once: a one-sample gyro outlier (more than gyro_spike from its two
+// agreeing neighbours; θ = its excursion × dt, added when the next sample shows it), a shock
+// (a pulse of | ‖a‖ − g | peaking beyond shock_accel, at most shock_width_s wide at half height:
+// θ = the rotation integrated through it, added on the return to quasi-static, predicting only
+// until then, at most 2 s; ShockDetector), rows skipped for their stamps (their time spans the
+// next dt, beyond max_gap_s a re-initialisation; θ = ‖ω − b‖ × the time lost).
 #pragma once
 
 #include <Eigen/Core>
@@ -38,6 +47,7 @@
 #include <memory>
 
 #include "fusegraph/math/sample_clock.hpp"
+#include "fusegraph/math/shock_detector.hpp"
 #include "fusegraph/node.hpp"
 #include "orientation_ekf.hpp"
 #include "six_state_ekf.hpp"
@@ -57,6 +67,10 @@ class ExtendedKalmanFilterNode final : public Node {
   void publish(const Estimator& est, const Eigen::Vector3d& bias, bool updated, double time);
   /// innovation, S and nis: invalid when no measurement update took place.
   void invalidate_update_outputs(double time);
+  /// The tilt variance (rad²) that this accepted sample's fault events add (README "Fault
+  /// events"): a one-sample gyro outlier just confirmed, a shock, time lost to skipped rows.
+  double fault_variance(const Eigen::Vector3d& gyro, const Eigen::Vector3d& rate, double dt,
+                        double lost, bool regular);
 
   bool six_state_ = false;
   bool tilt_rate_input_ = false, switch_inputs_ = false;
@@ -74,6 +88,15 @@ class ExtendedKalmanFilterNode final : public Node {
   Eigen::Vector3d raw_gyro_ = Eigen::Vector3d::Zero(), raw_accel_ = Eigen::Vector3d::Zero();
   bool have_raw_ = false;
   std::int64_t frozen_ = 0;
+  // Fault events that grow the tilt covariance (gyro_spike, shock_accel, skipped rows).
+  double gyro_spike_ = 10.0;  // rad/s
+  double gravity_ = 9.81;     // m/s²
+  ShockDetector shock_;
+  Eigen::Vector3d spike_prev_ = Eigen::Vector3d::Zero(), spike_cur_ = Eigen::Vector3d::Zero();
+  double spike_dt_ = 0.0;
+  int spike_history_ = 0;         // consecutive regular samples in (spike_prev_, spike_cur_)
+  std::int64_t skipped_run_ = 0;  // rows skipped for their stamps since the last accepted one
+  std::int64_t spikes_ = 0, lost_rows_ = 0, shock_samples_ = 0;
 
   InputPort<3> gyro_in_, accel_in_;
   InputPort<2> tilt_rate_in_;

@@ -1,5 +1,7 @@
 #include "orientation_ekf.hpp"
 
+#include <cmath>
+
 namespace fusegraph::ekf {
 
 OrientationEkf::OrientationEkf(const OrientationEkfSettings& s) : s_(s) {
@@ -85,6 +87,14 @@ bool OrientationEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& ac
   updated_ = filter_.update(y, r);
   if (!updated_) ++refused_;
   return true;
+}
+
+void OrientationEkf::inflate_tilt(double variance) {
+  if (!initialised_ || !(variance > 0.0) || !std::isfinite(variance)) return;
+  Filter::StateMatrix p = filter_.covariance();
+  p(0, 0) += variance;
+  p(1, 1) += variance;
+  filter_.reset(filter_.state(), p);
 }
 
 }  // namespace fusegraph::ekf

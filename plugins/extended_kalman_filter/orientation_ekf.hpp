@@ -92,6 +92,10 @@ class OrientationEkf {
   bool step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok, double dt,
             double median_dt, bool long_gap = false);
   void reset();
+  /// Adds `variance` (rad²) to the roll and pitch variances: a detected fault left an unmodelled
+  /// rotation of up to √variance in the attitude (ExtendedKalmanFilterNode, ALGORITHM §13.5).
+  /// The bias block is left alone. No-op before the initialisation or for variance ≤ 0.
+  void inflate_tilt(double variance);
 
   bool initialised() const { return initialised_; }
   Eigen::Vector3d euler() const { return filter_.state().head<3>(); }

@@ -102,4 +102,12 @@ bool SixStateEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel
   return true;
 }
 
+void SixStateEkf::inflate_tilt(double variance) {
+  if (!initialised_ || !(variance > 0.0) || !std::isfinite(variance)) return;
+  Filter::StateMatrix p = filter_.covariance();
+  p(0, 0) += variance;
+  p(1, 1) += variance;
+  filter_.reset(filter_.state(), p);
+}
+
 }  // namespace fusegraph::ekf

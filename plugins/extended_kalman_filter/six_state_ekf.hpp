@@ -99,6 +99,8 @@ class SixStateEkf {
             const Eigen::Vector2d& tilt_rate, bool tilt_rate_ok, bool gamma_theta, bool gamma_d,
             double dt, double median_dt, bool long_gap = false);
   void reset();
+  /// Adds `variance` (rad²) to the θ1, θ2 variances (as OrientationEkf::inflate_tilt; η kept).
+  void inflate_tilt(double variance);
 
   bool initialised() const { return initialised_; }
   Eigen::Vector3d euler() const { return filter_.state().head<3>(); }

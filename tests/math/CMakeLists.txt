@@ -17,3 +17,6 @@ endif()
 # dt and gaps; the FOAW over stamped samples against the uniform-rate FOAW and closed forms.
 fusegraph_add_test(sample_clock_test SOURCES sample_clock_test.cc)
 fusegraph_add_test(foaw_stamped_test SOURCES foaw_stamped_test.cc)
+# Mechanical shocks (issue 13 item 3): the narrow-pulse test and the bounds handed to the
+# attitude filter and the EKF on a return to quasi-static.
+fusegraph_add_test(shock_detector_test SOURCES shock_detector_test.cc)

@@ -11,8 +11,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <map>
-#include <set>
 #include <utility>
 
 namespace fusegraph::fault_test {
@@ -37,30 +35,6 @@ const std::vector<Fault>& faults() {
        10.03},
   };
   return f;
-}
-
-// (fault, estimator) pairs that do not recover within 5 s: measured, listed in docs/RESULTS.md
-// with the same reasons, and left out of the recovery assertion only (finiteness and the
-// covariance are still asserted for them). None is a small bug; each is how the filter's model
-// reads the faulted data, and changing that would change the tuned filters (docs/RESULTS.md).
-const std::map<std::pair<std::string, std::string>, const char*>& known_slow() {
-  static const std::map<std::pair<std::string, std::string>, const char*> k{
-      // The impact's 5 rad/s gyro pulse (30 ms, three samples at 100 Hz) is a plausible motion,
-      // not a one-sample outlier (attitude_filter's gyro_spike): a 5° rotation the accelerometer
-      // has to undo, with the filter's 4 s time constant and partly through its bias states
-      // (2.3° 5–10 s after). A one-sample in-range spike and a stuck sensor now recover
-      // (gyro_spike, stuck_s; plugins/attitude/README.md).
-      {{"impact", "orientation"}, "the 5 rad/s pulse is a 5° rotation, undone slowly"},
-      // The EKF's model undoes a rotation from an in-range spike or an impact, or the one lost
-      // over a backward clock step, with its constant gains in 5–10 s, part of it through the
-      // bias states. (A missing gyro sample is no longer held over and a frozen sensor is
-      // skipped: nan_row, nan_gyro_x and stuck_1s recover, plugins/extended_kalman_filter/
-      // README.md "Bad input", `stuck_s`.)
-      {{"stamp_jump_back", "ekf"}, "6.0 s: the rotation of the skipped 0.5 s is lost"},
-      {{"gyro_spike_20", "ekf"}, "in-range gyro spike: a 20° rotation undone slowly"},
-      {{"impact", "ekf"}, "6.6 s: the 5 rad/s pulse is a 5° rotation"},
-  };
-  return k;
 }
 
 struct Row {
@@ -105,10 +79,6 @@ TEST(FaultRecovery, TableOfEveryFaultAndEstimator) {
                 static_cast<long long>(r.run.valid), static_cast<long long>(r.run.rows),
                 r.run.worst_lambda);
   }
-  std::printf("\nWhy (the cases left out of the recovery assertion, known_slow()):\n\n");
-  for (const auto& [key, why] : known_slow()) {
-    std::printf("- %s × %s: %s\n", key.first.c_str(), key.second.c_str(), why);
-  }
   std::fflush(stdout);
   for (const Row& r : rows) {
     SCOPED_TRACE(r.fault + " × " + r.estimator);
@@ -116,10 +86,8 @@ TEST(FaultRecovery, TableOfEveryFaultAndEstimator) {
     EXPECT_GT(r.run.valid, r.run.rows * 8 / 10);
     EXPECT_GT(r.run.covariances, 0);
     EXPECT_EQ(r.run.bad_covariances, 0) << "worst λ_min/λ_max " << r.run.worst_lambda;
-    if (known_slow().count({r.fault, r.estimator}) == 0) {
-      EXPECT_TRUE(r.rec.recovered())
-          << "over the bound " << r.rec.time << " s after the end; " << r.run.summary;
-    }
+    EXPECT_TRUE(r.rec.recovered())
+        << "over the bound " << r.rec.time << " s after the end; " << r.run.summary;
   }
 }
 
