@@ -54,6 +54,8 @@ std::map<std::string, std::vector<double>> expected_defaults() {
       {"max_gap_s", {c.max_gap}},
       {"stuck_s", {c.stuck_time}},
       {"gyro_spike", {c.gyro_spike}},
+      {"shock_accel", {c.shock_accel}},
+      {"shock_width_s", {c.shock_width}},
       {"correction_interval_s", {c.correction_interval}},
       {"accel_delay_s", {c.accel_delay}},
       {"gyro_latency_s", {c.gyro_latency}},
@@ -105,7 +107,7 @@ TEST_P(AttitudeNodeParams, EveryListedDefaultIsTheParamsStructDefault) {
     }
   }
   EXPECT_EQ(listed.size(), expected.size()) << "a parameter is not listed";
-  EXPECT_EQ(listed.size(), 29u);
+  EXPECT_EQ(listed.size(), 31u);
   // And the values the node configures from no parameters at all are the struct, exactly.
   const AttitudeFilterParams read = attitude::read_attitude_params(Params::describe());
   const AttitudeFilterParams c;
@@ -131,6 +133,8 @@ TEST_P(AttitudeNodeParams, EveryListedDefaultIsTheParamsStructDefault) {
   EXPECT_EQ(read.quasi_static_gyro, c.quasi_static_gyro);
   EXPECT_EQ(read.quasi_static_min, c.quasi_static_min);
   EXPECT_EQ(read.max_gap, c.max_gap);
+  EXPECT_EQ(read.shock_accel, c.shock_accel);
+  EXPECT_EQ(read.shock_width, c.shock_width);
   EXPECT_EQ(read.correction_interval, c.correction_interval);
   EXPECT_EQ(read.accel_delay, c.accel_delay);
   EXPECT_EQ(read.gravity, c.gravity);
@@ -157,11 +161,11 @@ std::vector<Bound> bounds() {
        {"tau_acc_s", "gyro_noise_density", "bias_sigma_init", "bias_max", "rest_velocity_noise",
         "rest_bias_noise", "rest_gyro_threshold", "rest_accel_threshold", "rest_min_s",
         "rest_filter_s", "acquire_s", "tilt_sigma_max", "quasi_static_accel", "quasi_static_gyro",
-        "max_gap_s", "gravity", "accel_max", "gyro_max"}) {
+        "max_gap_s", "gravity", "accel_max", "gyro_max", "shock_width_s"}) {
     b.push_back({key, "0", "1e-9"});  // positive
   }
   for (const char* key : {"bias_random_walk", "velocity_sigma_acquired", "quasi_static_min_s",
-                          "correction_interval_s", "stuck_s", "gyro_spike"}) {
+                          "correction_interval_s", "stuck_s", "gyro_spike", "shock_accel"}) {
     b.push_back({key, "-1e-9", "0"});  // non-negative
   }
   b.push_back({"accel_delay_s", "0.1000001", "0.1"});
