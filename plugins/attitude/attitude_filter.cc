@@ -20,6 +20,7 @@ bool within(const Eigen::Vector3d& v, double bound) {
 AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
     : params_(params),
       rest_(params.rest),
+      frozen_sensor_(params.stuck_time),
       shock_(params.shock_accel, params.shock_width, params.quasi_static_min, params.gravity) {
   const double tau2 = params_.tau_acc * params_.tau_acc;
   // ω_n = √2/τ  ⇒  r_c = g² q_ε / ω_n⁴ = g² q_ε τ⁴ / 4   (eq. 3)
@@ -34,10 +35,9 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
 
 void AttitudeFilter::reset() {
   clear_state();
-  reacquisitions_ = recoveries_ = frozen_ = spikes_ = 0;
+  reacquisitions_ = recoveries_ = spikes_ = 0;
   shock_.reset();
-  have_raw_ = false;
-  repeat_time_ = 0.0;
+  frozen_sensor_.reset();
 }
 
 void AttitudeFilter::clear_state() {
@@ -256,18 +256,10 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   if (initialized_ && !(dt > 0.0 && std::isfinite(dt))) return SampleUse::kRejected;
   const Eigen::Vector3d* accel =
       accel_in != nullptr && within(*accel_in, params_.accel_max) ? accel_in : nullptr;
-  if (params_.stuck_time > 0.0 && accel != nullptr) {
-    // Frozen sensor (see stuck_time): every channel repeated for stuck_time, counted in nominal
-    // sample periods (a rejected sample's dt is carried into the next one by the caller).
-    const bool same = have_raw_ && gyro == raw_gyro_ && *accel == raw_accel_;
-    repeat_time_ = same ? repeat_time_ + (nominal_dt > 0.0 ? nominal_dt : dt) : 0.0;
-    raw_gyro_ = gyro;
-    raw_accel_ = *accel;
-    have_raw_ = true;
-    if (same && repeat_time_ >= params_.stuck_time) {
-      ++frozen_;
-      return SampleUse::kRejected;
-    }
+  // Frozen sensor (see stuck_time; FrozenSensor): every channel repeated for stuck_time, counted
+  // in nominal sample periods (a rejected sample's dt is carried into the next one by the caller).
+  if (accel != nullptr && frozen_sensor_.update(gyro, *accel, nominal_dt > 0.0 ? nominal_dt : dt)) {
+    return SampleUse::kRejected;
   }
   if (!initialized_ || dt > params_.max_gap) {
     // Start, or a gap too long to bridge with the gyro: keep the heading, acquire the tilt anew.

@@ -52,6 +52,7 @@
 #include <cstdint>
 
 #include "error_covariance.hpp"
+#include "fusegraph/math/frozen_sensor.hpp"
 #include "fusegraph/math/rest_detector.hpp"
 #include "fusegraph/math/shock_detector.hpp"
 
@@ -83,7 +84,8 @@ struct AttitudeFilterParams {
   // bit over many samples (BROAD: runs of at most 5 samples, 17 ms); a frozen one (a stalled bus
   // returning its last registers) looks exactly like rest with a biased gyro. Once the readings
   // have been identical this long they are rejected, so the fresh reading after them spans the
-  // frozen time (beyond max_gap: the tilt is re-acquired). 0 = off.
+  // frozen time (beyond max_gap: the tilt is re-acquired). FrozenSensor, counted in nominal
+  // sample periods. 0 = off.
   double stuck_time = 0.1;
   // rad/s: a one-sample gyro outlier. A sample more than this (on any axis) from the mean of
   // its two neighbours, which agree with each other to half of it, is an excursion no body makes
@@ -168,7 +170,7 @@ class AttitudeFilter {
   std::int64_t reacquisitions() const { return reacquisitions_; }
   std::int64_t recoveries() const { return recoveries_; }
   /// Samples rejected as a frozen sensor (stuck_time).
-  std::int64_t frozen() const { return frozen_; }
+  std::int64_t frozen() const { return frozen_sensor_.samples(); }
   /// One-sample gyro outliers replaced (gyro_spike).
   std::int64_t spikes() const { return spikes_; }
   /// Shocks that grew the tilt covariance (shock_accel).
@@ -197,6 +199,7 @@ class AttitudeFilter {
   double r_c_ = 0.0;                                                      // (m/s)²·s, eq. (3)
   double q_tilt_ = 0.0, tilt_cap_ = 0.0, q_bias_ = 0.0, bias_cap_ = 0.0;  // from params_
   RestDetector rest_;
+  FrozenSensor frozen_sensor_;  // stuck_time
   ShockDetector shock_;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
@@ -221,11 +224,7 @@ class AttitudeFilter {
   Acquisition acquisition_;
   Eigen::Quaterniond correction_ = Eigen::Quaterniond::Identity();
   double still_time_ = 0.0;  // s of consecutive quasi-static evidence
-  std::int64_t reacquisitions_ = 0, recoveries_ = 0, frozen_ = 0;
-  // Frozen-sensor test: the last reading, and how long it has repeated.
-  Eigen::Vector3d raw_gyro_ = Eigen::Vector3d::Zero(), raw_accel_ = Eigen::Vector3d::Zero();
-  bool have_raw_ = false;
-  double repeat_time_ = 0.0;
+  std::int64_t reacquisitions_ = 0, recoveries_ = 0;
   // Gyro outlier test: the two previous integrated rates (ω_{k−1}, ω_k), ω_k's dt, and how many
   // of them are consecutive integrated samples (2: the test can run).
   void replace_spike(const Eigen::Vector3d& gyro, double dt);

@@ -138,6 +138,9 @@ void AttitudeFilterNode::report(Report& r) const {
   if (filter_.frozen() > 0) {
     r.count("frozen sensor", filter_.frozen(), "readings repeated for stuck_s: rejected");
   }
+  if (filter_.shocks() > 0) {
+    r.count("shocks", filter_.shocks(), "beyond shock_accel, narrow: tilt variance grown");
+  }
   if (filter_.spikes() > 0) {
     r.count("gyro outliers replaced", filter_.spikes(), "one sample beyond gyro_spike");
   }

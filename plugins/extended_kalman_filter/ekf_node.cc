@@ -113,10 +113,12 @@ void ExtendedKalmanFilterNode::configure(const Params& p, Ports& ports) {
                         "a longer gap between stamps is not integrated: roll and pitch are "
                         "re-initialised from the next accelerometer sample",
                         Check::positive(), "s");
-  stuck_s_ = p.number("stuck_s", 0.1,
-                      "readings bit-identical on every gyro and accelerometer channel this long "
-                      "are a frozen sensor: skipped like missing gyro samples (0 = off)",
-                      Check::nonnegative(), "s");
+  const double stuck_s =
+      p.number("stuck_s", 0.1,
+               "readings bit-identical on every gyro and accelerometer channel this long "
+               "are a frozen sensor: skipped like missing gyro samples (0 = off)",
+               Check::nonnegative(), "s");
+  frozen_sensor_ = FrozenSensor(stuck_s);
   gyro_spike_ = p.number("gyro_spike", 10.0,
                          "one-sample gyro outlier: a reading more than this (any axis) from the "
                          "mean of its two neighbours, which agree to half of it, adds its rotation "
@@ -159,9 +161,7 @@ void ExtendedKalmanFilterNode::reset() {
   clock_.configure(max_gap_s_);
   last_gyro_.setZero();
   ready_ = false;
-  have_raw_ = false;
-  repeat_time_ = 0.0;
-  frozen_ = 0;
+  frozen_sensor_.reset();
   shock_.reset();
   spike_history_ = 0;
   skipped_run_ = 0;
@@ -230,19 +230,12 @@ void ExtendedKalmanFilterNode::step(const Tick& tick) {
   // and a run longer than max_gap_s re-initialises roll and pitch. The estimate is held.
   bool gyro_ok = gyro_in_.valid() && gyro_in_.value().allFinite() &&
                  gyro_in_.value().cwiseAbs().maxCoeff() <= gyro_max_;
-  if (gyro_ok && stuck_s_ > 0.0 && accel_in_.valid()) {
-    // A frozen sensor (a stalled bus repeating its registers) reads as rest with a biased gyro;
-    // a noisy one never repeats all six channels for long (BROAD: at most 17 ms). Counted in
-    // median sample periods, skipped like missing samples once it has lasted stuck_s.
-    const bool same = have_raw_ && gyro_in_.value() == raw_gyro_ && accel_in_.value() == raw_accel_;
-    repeat_time_ = same ? repeat_time_ + clock_.median_dt() : 0.0;
-    raw_gyro_ = gyro_in_.value();
-    raw_accel_ = accel_in_.value();
-    have_raw_ = true;
-    if (same && clock_.median_dt() > 0.0 && repeat_time_ >= stuck_s_) {
-      gyro_ok = false;
-      ++frozen_;
-    }
+  // A frozen sensor (a stalled bus repeating its registers) reads as rest with a biased gyro
+  // (FrozenSensor, counted in median sample periods): skipped like missing samples once it has
+  // lasted stuck_s.
+  if (gyro_ok && accel_in_.valid() &&
+      frozen_sensor_.update(gyro_in_.value(), accel_in_.value(), clock_.median_dt())) {
+    gyro_ok = false;
   }
   if (!gyro_ok) {
     ++gyro_missing_;
@@ -334,8 +327,9 @@ void ExtendedKalmanFilterNode::step(const Tick& tick) {
 }
 
 void ExtendedKalmanFilterNode::report(Report& r) const {
-  if (frozen_ > 0) {
-    r.count("frozen sensor", frozen_, "readings repeated for stuck_s: skipped (in gyro_missing)");
+  if (frozen_sensor_.samples() > 0) {
+    r.count("frozen sensor", frozen_sensor_.samples(),
+            "readings repeated for stuck_s: skipped (in gyro_missing)");
   }
   if (spikes_ > 0) {
     r.count("gyro outliers", spikes_, "one sample beyond gyro_spike: tilt variance grown");

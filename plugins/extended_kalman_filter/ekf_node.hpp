@@ -46,6 +46,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "fusegraph/math/frozen_sensor.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/math/shock_detector.hpp"
 #include "fusegraph/node.hpp"
@@ -82,12 +83,8 @@ class ExtendedKalmanFilterNode final : public Node {
   SampleClock clock_;
   Eigen::Vector3d last_gyro_ = Eigen::Vector3d::Zero();
   std::int64_t gyro_missing_ = 0, accel_missing_ = 0;
-  bool ready_ = false;  // the last step produced an estimate
-  // Frozen-sensor test (stuck_s): the last reading and how long it has repeated.
-  double stuck_s_ = 0.1, repeat_time_ = 0.0;
-  Eigen::Vector3d raw_gyro_ = Eigen::Vector3d::Zero(), raw_accel_ = Eigen::Vector3d::Zero();
-  bool have_raw_ = false;
-  std::int64_t frozen_ = 0;
+  bool ready_ = false;          // the last step produced an estimate
+  FrozenSensor frozen_sensor_;  // stuck_s
   // Fault events that grow the tilt covariance (gyro_spike, shock_accel, skipped rows).
   double gyro_spike_ = 10.0;  // rad/s
   double gravity_ = 9.81;     // m/s²

@@ -26,10 +26,7 @@ void GravityMonitor::reset() {
   lockouts_ = 0;
   rest_ = RestDetector(config_.rest);
   rest_reseeds_ = 0;
-  have_last_ = false;
-  repeat_run_ = 0.0;
-  stuck_ = false;
-  stuck_runs_ = 0;
+  frozen_sensor_ = FrozenSensor(config_.stuck_s);
 }
 
 void GravityMonitor::set_rest_statistics(double gravity, double sigma_norm, double sigma_gyro) {
@@ -107,21 +104,11 @@ const GravityMonitorOutput& GravityMonitor::step(const Eigen::Vector3d& accel,
   out_.gamma_f = true;
   out_.mahalanobis = 0.0;
   bool frozen = false;
-  if (config_.stuck_s > 0.0 && gyro != nullptr) {
-    // A frozen sensor repeats every channel exactly (see the header); its end is a long gap.
-    const bool same = have_last_ && accel == last_accel_ && *gyro == last_gyro_;
-    repeat_run_ = same ? repeat_run_ + dt : 0.0;
-    if (same && repeat_run_ >= config_.stuck_s - 0.5 * median_dt) {
-      if (!stuck_) ++stuck_runs_;
-      stuck_ = true;
-      frozen = true;
-    } else if (!same && stuck_) {
-      stuck_ = false;
-      long_gap = true;
-    }
-    last_accel_ = accel;
-    last_gyro_ = *gyro;
-    have_last_ = true;
+  if (gyro != nullptr) {
+    // A frozen sensor repeats every channel exactly (see the header; FrozenSensor, counted in
+    // median sample periods); its end is a long gap.
+    frozen = frozen_sensor_.update(*gyro, accel, median_dt > 0.0 ? median_dt : dt);
+    if (frozen_sensor_.ended()) long_gap = true;
   }
   if (long_gap) {  // re-acquisition: QRI must be earned again, û re-seeded by the next accept
     run_ = 0.0;

@@ -37,7 +37,8 @@
 //    rejects even true rest forever. The gyro at rest is the evidence that needs no ĝ.
 //  - stuck sensor (issue 13 item 3; `stuck_s`, 0 = off): a real sensor's noise never repeats
 //    every accelerometer and gyro channel bit for bit over many samples (BROAD: runs of at most 5
-//    repeated samples, 17 ms). Once the readings have been identical for `stuck_s`, the sensor is
+//    repeated samples, 17 ms; fusegraph/math/frozen_sensor.hpp, counted in median sample
+//    periods). Once the readings have been identical for `stuck_s`, the sensor is
 //    taken as frozen: raw = 0 (a frozen reading looks like rest with a biased gyro), and when it
 //    reports again the samples are handled as after a long gap (û re-seeded, QRI re-earned):
 //    û was propagated with the frozen rate meanwhile and would lock the vector test out.
@@ -49,6 +50,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "fusegraph/math/frozen_sensor.hpp"
 #include "fusegraph/math/rest_detector.hpp"
 
 namespace fusegraph::hybrid {
@@ -124,7 +126,7 @@ class GravityMonitor {
   std::int64_t lockouts() const { return lockouts_; }
   std::int64_t rest_reseeds() const { return rest_reseeds_; }
   /// Runs of identical readings that lasted stuck_s (frozen sensor).
-  std::int64_t stuck_runs() const { return stuck_runs_; }
+  std::int64_t stuck_runs() const { return frozen_sensor_.runs(); }
 
  private:
   bool vector_test(const Eigen::Vector3d& a, const Eigen::Vector3d& gyro, double g_pred, double dt,
@@ -149,11 +151,7 @@ class GravityMonitor {
   std::int64_t lockouts_ = 0;
   RestDetector rest_;
   std::int64_t rest_reseeds_ = 0;
-  Eigen::Vector3d last_accel_ = Eigen::Vector3d::Zero(), last_gyro_ = Eigen::Vector3d::Zero();
-  bool have_last_ = false;
-  double repeat_run_ = 0.0;  // s covered by identical readings
-  bool stuck_ = false;
-  std::int64_t stuck_runs_ = 0;
+  FrozenSensor frozen_sensor_;  // stuck_s
 };
 
 }  // namespace fusegraph::hybrid

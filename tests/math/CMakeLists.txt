@@ -20,3 +20,5 @@ fusegraph_add_test(foaw_stamped_test SOURCES foaw_stamped_test.cc)
 # Mechanical shocks (issue 13 item 3): the narrow-pulse test and the bounds handed to the
 # attitude filter and the EKF on a return to quasi-static.
 fusegraph_add_test(shock_detector_test SOURCES shock_detector_test.cc)
+# The frozen-sensor test shared by attitude_filter, extended_kalman_filter and gravity_monitor.
+fusegraph_add_test(frozen_sensor_test SOURCES frozen_sensor_test.cc)
