@@ -18,7 +18,10 @@ bool within(const Eigen::Vector3d& v, double bound) {
 }  // namespace
 
 AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
-    : params_(params), rest_(params.rest) {
+    : params_(params),
+      rest_(params.rest),
+      frozen_sensor_(params.stuck_time),
+      shock_(params.shock_accel, params.shock_width, params.quasi_static_min, params.gravity) {
   const double tau2 = params_.tau_acc * params_.tau_acc;
   // ω_n = √2/τ  ⇒  r_c = g² q_ε / ω_n⁴ = g² q_ε τ⁴ / 4   (eq. 3)
   r_c_ = params_.gravity * params_.gravity * params_.gyro_noise * params_.gyro_noise * tau2 * tau2 /
@@ -32,9 +35,9 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params)
 
 void AttitudeFilter::reset() {
   clear_state();
-  reacquisitions_ = recoveries_ = frozen_ = spikes_ = 0;
-  have_raw_ = false;
-  repeat_time_ = 0.0;
+  reacquisitions_ = recoveries_ = spikes_ = 0;
+  shock_.reset();
+  frozen_sensor_.reset();
 }
 
 void AttitudeFilter::clear_state() {
@@ -253,18 +256,10 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
   if (initialized_ && !(dt > 0.0 && std::isfinite(dt))) return SampleUse::kRejected;
   const Eigen::Vector3d* accel =
       accel_in != nullptr && within(*accel_in, params_.accel_max) ? accel_in : nullptr;
-  if (params_.stuck_time > 0.0 && accel != nullptr) {
-    // Frozen sensor (see stuck_time): every channel repeated for stuck_time, counted in nominal
-    // sample periods (a rejected sample's dt is carried into the next one by the caller).
-    const bool same = have_raw_ && gyro == raw_gyro_ && *accel == raw_accel_;
-    repeat_time_ = same ? repeat_time_ + (nominal_dt > 0.0 ? nominal_dt : dt) : 0.0;
-    raw_gyro_ = gyro;
-    raw_accel_ = *accel;
-    have_raw_ = true;
-    if (same && repeat_time_ >= params_.stuck_time) {
-      ++frozen_;
-      return SampleUse::kRejected;
-    }
+  // Frozen sensor (see stuck_time; FrozenSensor): every channel repeated for stuck_time, counted
+  // in nominal sample periods (a rejected sample's dt is carried into the next one by the caller).
+  if (accel != nullptr && frozen_sensor_.update(gyro, *accel, nominal_dt > 0.0 ? nominal_dt : dt)) {
+    return SampleUse::kRejected;
   }
   if (!initialized_ || dt > params_.max_gap) {
     // Start, or a gap too long to bridge with the gyro: keep the heading, acquire the tilt anew.
@@ -320,6 +315,18 @@ SampleUse AttitudeFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vecto
     }
     last_accel_world_ = accel_world;
     have_last_accel_ = true;
+    // A shock (shock_accel, shock_width): once quasi-static evidence has held quasi_static_min
+    // after it, θ² on the tilt variances and the velocity bound² on the velocity variances
+    // (ALGORITHM §13.5: a bounded inflation on a debounced return to quasi-static).
+    if (shock_.update(*accel, gyro - bias_, dt, accel_world,
+                      quasi_static_evidence || quasi_static(gyro, *accel))) {
+      const double grow = shock_.rotation() * shock_.rotation();
+      const double dv2 = shock_.velocity() * shock_.velocity();
+      for (int i = 0; i < 2; ++i) {
+        p_.ee(i, i) = std::min(p_.ee(i, i) + grow, tilt_cap_);
+        p_.vv(i, i) += dv2;
+      }
+    }
     interval_has_accel_ = true;
     use = SampleUse::kUpdated;
   }
