@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """fusegraph.distributed against `fusegraph compare`: wall time of one batch (4 pipelines x the
-15 dev BROAD trials) with 1 and with 2 worker processes, the speed-up, and the overhead per task;
-and the Python in-memory run (fusegraph.run with data=) against the CLI on one trial.
+15 dev BROAD trials) with 1 and with 2 worker processes, the speed-up, and the overhead per task
+(bench/python_bench.py times the in-memory run against the CLI).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/distributed_bench.py [--repeat 3]
 
-Overhead per task = (wall with 1 worker - the sum of the runs' own `seconds`) / tasks: the
-scheduling, pickling and result transfer that one task costs beyond its run. The cluster's
-start-up is reported apart (it is paid once per batch when no client is given). Results go in
+The overhead per task, two ways: (workers x wall - the sum of the runs' own `seconds`) / tasks,
+what a task costs beyond its run (scheduling, pickling, the row sent back); and the wall time of
+200 empty tasks / 200 (the scheduler's round trip alone). The cluster's start-up is reported
+apart: it is paid once per call when no client is given. Results go in
 docs/PERFORMANCE.md.
 """
 import argparse
@@ -73,30 +74,19 @@ def main():
                 tables.append(distributed.compare(configs, [args.data], client=client,
                                                   out_dir=out, progress=False))
             best, median = best_of(args.repeat, batch)
+            noop = best_of(args.repeat, lambda: client.gather(
+                [client.submit(int, k, pure=False) for k in range(200)]))[0] / 200
             client.close()
             cluster.close()
             walls[workers] = best
             busy = float(pandas.to_numeric(tables[-1]["seconds"]).sum())
             print("distributed, %d worker(s): best %.2f s, median %.2f s (cluster start-up "
-                  "%.2f s); runs' own time %.2f s; overhead per task %.1f ms" % (
+                  "%.2f s); runs' own time %.2f s; (workers x wall - runs) / tasks %.1f ms; "
+                  "an empty task %.2f ms" % (
                       workers, best, median, startup, busy,
-                      1000.0 * (best - busy / workers) / n_tasks * workers))
+                      1000.0 * (workers * best - busy) / n_tasks, 1000.0 * noop))
         print("speed-up 1 -> 2 workers: %.2fx" % (walls[1] / walls[2]))
 
-        trial = fusegraph.find_recordings([args.data])[1]
-        config = configs[0]
-        estimate = os.path.join(out, "est.csv")
-
-        def cli_one():
-            subprocess.run([cli, "run", config, "--set", "imu.path=" + trial,
-                            "--set", "out.path=" + estimate], check=True, capture_output=True)
-        best, median = best_of(args.repeat, cli_one)
-        print("one trial (%s), fusegraph run: best %.3f s, median %.3f s" % (
-            os.path.basename(trial), best, median))
-        data = pandas.read_csv(trial)
-        best, median = best_of(args.repeat, lambda: fusegraph.run(config, data=data))
-        print("one trial, fusegraph.run(data=DataFrame) (no file I/O): best %.3f s, median "
-              "%.3f s" % (best, median))
     return 0
 
 
