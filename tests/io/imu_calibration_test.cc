@@ -49,6 +49,8 @@ ImuCalibration seed_calibration() {
   cal.gyroscope.unit = "rad/s";
   cal.gyroscope.misalignment = -Eigen::Matrix3d::Identity();
   for (auto& c : cal.gyroscope.channels) c.name[1] = 'w';
+  cal.model = {"accelerometer.misalignment: off (auto: F = 1.2 <= F(3, 33; 0.99) = 4.44)"};
+  cal.warnings = {"gyroscope.V_w2y.gain (body z) is weakly determined: \"a\" # b"};
   return cal;
 }
 
@@ -56,6 +58,8 @@ void expect_same(const ImuCalibration& a, const ImuCalibration& b) {
   EXPECT_EQ(a.imu, b.imu);
   EXPECT_EQ(a.sources, b.sources);
   EXPECT_EQ(a.created, b.created);
+  EXPECT_EQ(a.model, b.model);
+  EXPECT_EQ(a.warnings, b.warnings);
   EXPECT_EQ(a.temperature_reference, b.temperature_reference);
   EXPECT_EQ(a.temperature_min, b.temperature_min);
   EXPECT_EQ(a.temperature_max, b.temperature_max);

@@ -105,6 +105,8 @@ ImuCalibration parse_imu_calibration(const ConfigPtr& root_node) {
     cal.accelerometer = parse_sensor(root.child("accelerometer", "accelerometer model"));
   }
   if (root.has("gyroscope")) cal.gyroscope = parse_sensor(root.child("gyroscope", "gyro model"));
+  cal.model = root.texts("model", {}, "how the calibration chose its model, one line each");
+  cal.warnings = root.texts("warnings", {}, "weakly determined parameters, what to record");
   if (!cal.accelerometer.present() && !cal.gyroscope.present()) {
     throw ConfigError(root.where(), "accelerometer",
                       "missing required key: at least one of accelerometer, gyroscope");
@@ -133,6 +135,11 @@ std::string format_imu_calibration(const ImuCalibration& cal) {
   o << "}\n";
   write_sensor(o, "accelerometer", cal.accelerometer);
   write_sensor(o, "gyroscope", cal.gyroscope);
+  for (const auto& [key, lines] : {std::pair{"model", &cal.model}, {"warnings", &cal.warnings}}) {
+    if (lines->empty()) continue;
+    o << key << ":\n";
+    for (const std::string& line : *lines) o << "  - " << yaml_quote(line) << "\n";
+  }
   return o.str();
 }
 

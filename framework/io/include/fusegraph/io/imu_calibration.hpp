@@ -18,6 +18,8 @@
 //     misalignment: [[1,0,0],[0,1,0],[0,0,1]]   # optional, default identity
 //     residual_rms: <in unit>                   # optional
 //   gyroscope: {unit: rad/s, channels: [...], misalignment: ..., residual_rms: ...}
+//   model: ["<terms>: <on|off> (<why>)", ...]   # optional; how calibrate chose the model
+//   warnings: ["<parameter> is weakly determined ...", ...]   # optional; what to record
 //
 // Per raw channel j (ALGORITHM §2.1, [S] model, temperature centred on T_ref):
 //   V_j = k_j · x_axis(j) + α_j + β_j · (T − T_ref)
@@ -93,6 +95,8 @@ struct ImuCalibration {
   std::optional<double> temperature_max;
   ImuSensorCalibration accelerometer;
   ImuSensorCalibration gyroscope;
+  std::vector<std::string> model;     // how the optional terms were chosen, one line each
+  std::vector<std::string> warnings;  // weakly determined parameters, and what to record
 };
 
 /// Parses a calibration document (`where` of the root names the file). Throws ConfigError.
