@@ -7,6 +7,8 @@ add_library(calibration STATIC
   accel_calibration.cc
   gyro_calibration.cc
   calibrate.cc
+  model_selection.cc
+  uncertainty.cc
   allan.cc
   imu_log.cc
   calibration_job.cc

@@ -2,9 +2,11 @@
 // gravity-norm residuals, Ceres AutoDiff + HuberLoss + lower bound k > 0).
 #include <ceres/ceres.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -79,13 +81,45 @@ void check_directions_span(const ImuSensorCalibration& s, const std::vector<Stat
       "ideally on its six faces");
 }
 
+// The variance of each residual (PoseResidual's order, units of σ_g) that the white noise of
+// the pose means gives: a norm residual moves by u·δâ (u the direction of gravity), a redundant
+// pair by δâ_other − δâ_first; δâ_j has variance (noise_j / k_j)² / n over n samples.
+std::vector<double> noise_variances(const std::vector<StaticPose>& poses, const ChannelLayout& l,
+                                    const std::vector<std::array<double, 3>>& params,
+                                    const CalibrationOptions& o, const std::vector<double>& noise) {
+  std::vector<double> out;
+  if (noise.size() != params.size()) return out;
+  for (const StaticPose& pose : poses) {
+    const double n = static_cast<double>(std::max<std::size_t>(1, pose.span.length()));
+    const double dT = pose.temperature - o.temperature_reference;
+    std::vector<double> a(params.size()), var(params.size());
+    for (std::size_t j = 0; j < params.size(); ++j) {
+      a[j] = (pose.accel[j] - params[j][1] - params[j][2] * dT) / params[j][0];
+      var[j] = std::pow(noise[j] / params[j][0], 2) / n / (o.sigma_gravity * o.sigma_gravity);
+    }
+    for (const auto& c : l.combos) {
+      const Eigen::Vector3d u =
+          Eigen::Vector3d(a[static_cast<std::size_t>(c[0])], a[static_cast<std::size_t>(c[1])],
+                          a[static_cast<std::size_t>(c[2])])
+              .normalized();
+      double v = 0.0;
+      for (int k = 0; k < 3; ++k) v += u[k] * u[k] * var[static_cast<std::size_t>(c[k])];
+      out.push_back(v);
+    }
+    for (const auto& [first, other] : l.pairs) {
+      out.push_back(var[static_cast<std::size_t>(first)] + var[static_cast<std::size_t>(other)]);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Requirement accel_requirement(const CalibrationOptions& o, bool thermal) {
   const ChannelLayout layout = make_layout(o.accel_axes, o.accel_nominal, "accelerometer");
   const std::size_t m = o.accel_axes.size();
   const std::size_t per = layout.residuals_per_pose();
-  const std::size_t base = 2 * m + (o.accel_misalignment ? 3 : 0);
+  const std::size_t base = 2 * m + (o.accel_misalignment == Choice::kOn ? 3 : 0);
   const std::size_t free = base + (thermal ? m : 0);
   Requirement req;
   req.intervals = (free + per - 1) / per;  // at least as many residuals as parameters
@@ -93,9 +127,11 @@ Requirement accel_requirement(const CalibrationOptions& o, bool thermal) {
   return req;
 }
 
-AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const CalibrationOptions& o) {
+AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const CalibrationOptions& o,
+                           const std::vector<double>& noise) {
   const ChannelLayout layout = make_layout(o.accel_axes, o.accel_nominal, "accelerometer");
   const std::size_t m = o.accel_axes.size();
+  const bool misaligned = o.accel_misalignment == Choice::kOn;
   if (m > 16) throw CalibrationError("at most 16 accelerometer channels are supported");
   const bool thermal =
       thermal_identifiable(poses, o.accel_thermal, o.thermal_min_spread, "accelerometer");
@@ -134,14 +170,14 @@ AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const Calibrati
   std::vector<double*> blocks;
   blocks.reserve(params.size() + 1);
   for (auto& b : params) blocks.push_back(b.data());
-  if (o.accel_misalignment) blocks.push_back(tri.data());
+  if (misaligned) blocks.push_back(tri.data());
   for (const StaticPose& pose : poses) {
     auto* f =
         new PoseResidual{&layout,   pose.accel,      pose.temperature - o.temperature_reference,
-                         o.gravity, o.sigma_gravity, o.accel_misalignment};
+                         o.gravity, o.sigma_gravity, misaligned};
     auto* cost = new ceres::DynamicAutoDiffCostFunction<PoseResidual, 8>(f);
     for (std::size_t j = 0; j < m; ++j) cost->AddParameterBlock(3);
-    if (o.accel_misalignment) cost->AddParameterBlock(3);
+    if (misaligned) cost->AddParameterBlock(3);
     cost->SetNumResiduals(per);
     problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_scale), blocks);
   }
@@ -154,8 +190,26 @@ AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const Calibrati
   AccelFit fit;
   fit.iterations = stats.iterations;
   fit.cost_per_interval = stats.final_cost / static_cast<double>(poses.size());
-  const std::vector<std::array<double, 3>> stds =
-      block_stddevs(problem, blocks, m, stats, poses.size() * static_cast<std::size_t>(per));
+  // README "Standard deviations": one independent residual per norm and per redundant channel.
+  std::vector<BlockColumns> columns;
+  for (std::size_t j = 0; j < m; ++j) {
+    columns.push_back(
+        {params[j].data(), thermal ? std::vector<int>{0, 1, 2} : std::vector<int>{0, 1}});
+  }
+  if (misaligned) columns.push_back({tri.data(), {0, 1, 2}});
+  const Uncertainty u = estimate_uncertainty(
+      problem, columns, static_cast<double>(poses.size() * static_cast<std::size_t>(per)),
+      noise_variances(poses, layout, params, o, noise));
+  fit.stats = u.stats;
+  for (std::size_t j = 0; j < m; ++j) {
+    fit.stats.gain_rel_std.push_back(u.determined[j][0] ? u.stddev[j][0] / params[j][0]
+                                                        : std::numeric_limits<double>::infinity());
+  }
+  if (misaligned) {
+    fit.stats.misalignment_std(0, 1) = u.stddev[m][0];
+    fit.stats.misalignment_std(0, 2) = u.stddev[m][1];
+    fit.stats.misalignment_std(1, 2) = u.stddev[m][2];
+  }
   ImuSensorCalibration& s = fit.sensor;
   s.unit = "m/s^2";
   for (std::size_t j = 0; j < m; ++j) {
@@ -164,9 +218,9 @@ AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const Calibrati
     c.gain = params[j][0];
     c.offset = params[j][1];
     c.thermal = params[j][2];
-    c.gain_std = stds[j][0];
-    c.offset_std = stds[j][1];
-    c.thermal_std = thermal ? stds[j][2] : 0.0;
+    c.gain_std = u.stddev[j][0];
+    c.offset_std = u.stddev[j][1];
+    c.thermal_std = thermal ? u.stddev[j][2] : 0.0;
     c.thermal_identified = thermal;
     s.channels.push_back(c);
   }

@@ -160,6 +160,14 @@ std::vector<std::string> write_batch_summary(const CalibrationJob& job,
     }
     yaml << "    output: " << quoted(r.output) << '\n';
     if (!r.noise_output.empty()) yaml << "    noise_output: " << quoted(r.noise_output) << '\n';
+    if (r.report) {  // how the model was chosen, and the weakly determined parameters
+      for (const auto& [key, lines] : {std::pair{"model", &r.report->calibration.model},
+                                       std::pair{"warnings", &r.report->calibration.warnings}}) {
+        if (lines->empty()) continue;
+        yaml << "    " << key << ":\n";
+        for (const std::string& line : *lines) yaml << "      - " << quoted(line) << '\n';
+      }
+    }
     yaml << "    parameters:\n";
     for (std::size_t j = 0; j < s.parameters.size(); ++j) {
       if (std::isfinite(s.values[i][j])) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "calibration_internal.hpp"
 #include "fusegraph/calibration/calibration.hpp"
@@ -56,6 +57,55 @@ std::vector<double> pooled_noise(const std::vector<std::vector<double>>& channel
   return out;
 }
 
+// README "Model selection": the poses identify a misalignment term when its σ is determined and
+// below kTermSigma (0.01 rad, 0.6°: a cross-axis term the data cannot pin down to better than
+// that is not worth fitting; real ones are 0.1–2°).
+constexpr double kTermSigma = 0.01;
+constexpr const char* kNotIdentified = "a term's sigma is not below 0.01 (0.6 deg)";
+
+bool identified_terms(const Eigen::Matrix3d& sd, bool upper_triangular) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (i == j || (upper_triangular && j < i)) continue;
+      if (!(sd(i, j) > 0.0 && sd(i, j) < kTermSigma)) return false;
+    }
+  }
+  return true;
+}
+
+// ALGORITHM §3.4.2 with the gyro misalignment chosen as README "Model selection" says: auto
+// fits without and with the 6 terms and keeps them when the F-test finds them significant.
+ModelDecision fit_gyro_model(const ImuLog& log, const std::vector<StaticPose>& poses,
+                             const ImuSensorCalibration& accel, const CalibrationOptions& o,
+                             ImuSensorCalibration& gyro, GyroGainFit& fit) {
+  const char* terms = "gyroscope.misalignment";
+  if (o.gyro_misalignment != Choice::kAuto) {
+    fit = fit_gyro_gains(log, poses, accel, o.temperature_reference, o, gyro);
+    return decide_terms(terms, o.gyro_misalignment, fit.stats, nullptr, false, "", o.model_alpha);
+  }
+  CalibrationOptions simple = o, with = o;
+  simple.gyro_misalignment = Choice::kOff;
+  with.gyro_misalignment = Choice::kOn;
+  ImuSensorCalibration full_gyro = gyro;
+  fit = fit_gyro_gains(log, poses, accel, o.temperature_reference, simple, gyro);
+  std::optional<GyroGainFit> full;
+  std::string why;
+  try {
+    full = fit_gyro_gains(log, poses, accel, o.temperature_reference, with, full_gyro);
+  } catch (const CalibrationError& e) {
+    why = e.what();
+  }
+  const bool identified = full && identified_terms(full->stats.misalignment_std, false);
+  if (full && !identified) why = kNotIdentified;
+  ModelDecision d = decide_terms(terms, Choice::kAuto, fit.stats, full ? &full->stats : nullptr,
+                                 identified, why, o.model_alpha);
+  if (d.enabled) {
+    gyro = std::move(full_gyro);
+    fit = std::move(*full);
+  }
+  return d;
+}
+
 }  // namespace
 
 CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) {
@@ -86,6 +136,10 @@ CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) 
     std::size_t saturated = 0;
     std::vector<DroppedInterval> dropped;
   };
+  // README "Model selection": the threshold search fits the simple model unless the job forces
+  // the accelerometer misalignment on; auto then compares with the terms at the chosen m.
+  CalibrationOptions search = o;
+  if (o.accel_misalignment == Choice::kAuto) search.accel_misalignment = Choice::kOff;
   std::optional<Best> best;
   std::string last_error;
   std::size_t most_intervals = 0;
@@ -100,7 +154,7 @@ CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) 
     std::size_t saturated = 0;
     std::vector<StaticPose> poses = pose_means(log, spans, o, &saturated);
     try {
-      AccelFit fit = fit_accelerometer(poses, o);
+      AccelFit fit = fit_accelerometer(poses, search, pooled_noise(log.accel, poses));
       if (!best || fit.cost_per_interval < best->fit.cost_per_interval) {
         best = Best{m, std::move(fit), std::move(poses), saturated, std::move(dropped)};
       }
@@ -122,6 +176,27 @@ CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) 
   }
 
   CalibrationReport report;
+  if (o.accel_misalignment == Choice::kAuto) {
+    CalibrationOptions with = search;
+    with.accel_misalignment = Choice::kOn;
+    std::optional<AccelFit> full;
+    std::string why;
+    try {
+      full = fit_accelerometer(best->poses, with, pooled_noise(log.accel, best->poses));
+    } catch (const CalibrationError& e) {
+      why = e.what();
+    }
+    const bool identified = full && identified_terms(full->stats.misalignment_std, true);
+    if (full && !identified) why = kNotIdentified;
+    report.models.push_back(decide_terms("accelerometer.misalignment", Choice::kAuto,
+                                         best->fit.stats, full ? &full->stats : nullptr, identified,
+                                         why, o.model_alpha));
+    if (report.models.back().enabled) best->fit = std::move(*full);
+  } else {
+    report.models.push_back(decide_terms("accelerometer.misalignment", o.accel_misalignment,
+                                         best->fit.stats, nullptr, false, "", o.model_alpha));
+  }
+  report.accel_stats = best->fit.stats;
   report.multiplier = best->m;
   report.intervals = best->poses.size();
   report.saturated_intervals = best->saturated;
@@ -153,12 +228,18 @@ CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) 
   if (!log.gyro.empty()) {
     ImuSensorCalibration gyro = fit_gyro_offsets(best->poses, o);
     if (o.gyro_gain) {
-      report.gyro_fit =
-          fit_gyro_gains(log, best->poses, cal.accelerometer, o.temperature_reference, o, gyro);
+      report.models.push_back(
+          fit_gyro_model(log, best->poses, cal.accelerometer, o, gyro, report.gyro_fit));
+      report.gyro_stats = report.gyro_fit.stats;
     } else {
       // Keep the nominal gains; a negative nominal flips the axis through the misalignment.
       const ChannelLayout l = make_layout(o.gyro_axes, o.gyro_nominal, "gyroscope");
       gyro.misalignment = l.axis_sign.asDiagonal();
+      ModelDecision d;
+      d.terms = "gyroscope.misalignment";
+      d.mode = o.gyro_misalignment;
+      d.reason = "off (options.gyro_gain is off: neither gains nor misalignment are estimated)";
+      report.models.push_back(d);
     }
     const std::vector<double> gyr_noise = pooled_noise(log.gyro, best->poses);
     double sum2 = 0.0;
@@ -175,8 +256,15 @@ CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o) 
           log.gyro_names.size() > j ? log.gyro_names[j] : "w" + std::to_string(j);
       gyro.channels[j].noise_std = gyr_noise[j];
     }
+    if (o.gyro_gain) {
+      weak_gain_warnings("gyroscope", gyro, report.gyro_stats, o.weak_gain, report.warnings);
+    }
     cal.gyroscope = std::move(gyro);
   }
+  weak_gain_warnings("accelerometer", cal.accelerometer, report.accel_stats, o.weak_gain,
+                     report.warnings);
+  for (const ModelDecision& d : report.models) cal.model.push_back(d.terms + ": " + d.reason);
+  cal.warnings = report.warnings;
 
   // Distinct orientations among the kept poses (for the report).
   const ChannelLayout layout = make_layout(o.accel_axes, o.accel_nominal, "accelerometer");

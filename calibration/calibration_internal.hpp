@@ -49,12 +49,50 @@ struct SolveStats {
 /// Levenberg–Marquardt, DENSE_QR, quiet.
 SolveStats solve(ceres::Problem& problem);
 
-/// 1σ of each element of the first `m` 3-element blocks, from ceres::Covariance (DENSE_SVD),
-/// scaled by the a-posteriori variance factor 2·cost/(residuals − free parameters) when there
-/// are more residuals than parameters. Zero where not computable.
-std::vector<std::array<double, 3>> block_stddevs(ceres::Problem& problem,
-                                                 const std::vector<double*>& blocks, std::size_t m,
-                                                 const SolveStats& stats, std::size_t residuals);
+/// A parameter block and, per column of its tangent space in Ceres, which of its parameters
+/// that column is (a SubsetManifold holding β leaves [k, α] of [k, α, β]).
+struct BlockColumns {
+  double* block = nullptr;
+  std::vector<int> index;
+};
+
+/// The covariance of the fitted parameters (README "Standard deviations"), from the Jacobian
+/// of the solved problem (loss applied, as the solver saw it): C = t² · s² · (JᵀJ)⁻¹, with
+/// the a-posteriori variance factor s² = Σ ρ(r²) / ν over ν = `equations` − parameters
+/// independent residual components, and t = √(ν/(ν − 2)) the ratio of the Student-t posterior's
+/// standard deviation to its scale (s is estimated from ν residuals, ALGORITHM §3.3/§3.4 [E]).
+/// With ν ≤ 2 the scale cannot be estimated: s² = 1, the residuals' a-priori σ. Directions the
+/// data does not determine (eigenvalues of the scaled JᵀJ below 1e-12 of the largest) get no
+/// variance and their parameters are flagged.
+struct Uncertainty {
+  Eigen::MatrixXd covariance;                 // tangent columns of all blocks, in order
+  std::vector<std::vector<double>> stddev;    // [block][parameter], 0 where held
+  std::vector<std::vector<bool>> determined;  // [block][parameter]
+  FitStatistics stats;
+};
+/// `prior_variance` (may be empty): the variance of each residual (rows in the order the
+/// residual blocks were added, in residual units) that the measured white noise alone gives.
+/// The σ of a parameter is then never below its propagation H⁻¹·JᵀVJ·H⁻¹ (H = JᵀJ): the
+/// a-posteriori s² of the chosen fit is biased low by the threshold search of ALGORITHM §3.2
+/// (it keeps the m whose residuals came out smallest), the noise is not.
+Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<BlockColumns>& blocks,
+                                 double equations, const std::vector<double>& prior_variance = {});
+
+/// λ_max / λ_min of a symmetric positive semi-definite matrix (+inf when singular).
+double condition_number(const Eigen::MatrixXd& symmetric);
+
+/// calibrate_imu's choice of a set of optional terms from the fits without and with them
+/// (model_selection.cc, README "Model selection"). `full` is null when the larger model could
+/// not be fitted (`why` says why), or when the job forced the mode.
+ModelDecision decide_terms(const std::string& terms, Choice mode, const FitStatistics& simple,
+                           const FitStatistics* full, bool full_identified, const std::string& why,
+                           double alpha);
+
+/// The report's warnings about weakly determined gains of `sensor` ("accelerometer",
+/// "gyroscope"): relative σ above `limit` or not determined at all, with what to record.
+void weak_gain_warnings(const char* sensor, const ImuSensorCalibration& s,
+                        const FitStatistics& stats, double limit,
+                        std::vector<std::string>& warnings);
 
 struct RobustFit {
   Eigen::VectorXd x;

@@ -32,6 +32,16 @@ ThermalMode thermal_mode(const Params& p, const char* key) {
   return m == "on" ? ThermalMode::kOn : m == "off" ? ThermalMode::kOff : ThermalMode::kAuto;
 }
 
+// README "Model selection": auto (the F-test decides), or forced: on/true, off/false.
+Choice terms_mode(const Params& p, const char* key, const char* what) {
+  const std::string m =
+      p.text(key, "auto", std::string(what) + ": auto (an F-test decides), on, off",
+             {"auto", "on", "off", "true", "false"});
+  return m == "on" || m == "true"     ? Choice::kOn
+         : m == "off" || m == "false" ? Choice::kOff
+                                      : Choice::kAuto;
+}
+
 Saturation limits(const Params& p, const char* key) {
   const std::vector<double> v = p.numbers(key, {}, "raw limits [low, high] (saturated at/over)");
   if (v.empty()) return {};
@@ -133,8 +143,12 @@ CalibrationJob load_calibration_job(const std::string& path) {
   o.gyro_saturation = limits(sat, "gyroscope");
 
   const Params opt = p.child("options", "what to estimate");
-  o.accel_misalignment = opt.boolean("misalignment", false, "accelerometer misalignment (3 terms)");
-  o.gyro_misalignment = opt.boolean("gyro_misalignment", false, "gyro misalignment (6 terms)");
+  o.accel_misalignment = terms_mode(opt, "misalignment", "accelerometer misalignment (3 terms)");
+  o.gyro_misalignment = terms_mode(opt, "gyro_misalignment", "gyro misalignment (6 terms)");
+  o.model_alpha = opt.number("model_alpha", 0.01, "significance level of the auto F-test",
+                             Check::range(1e-9, 0.5));
+  o.weak_gain = opt.number("weak_gain", 1e-3, "relative gain sigma above which calibrate warns",
+                           Check::positive());
   o.gyro_gain = opt.boolean("gyro_gain", true, "gyro gains from the rotations between poses");
   o.accel_thermal = thermal_mode(opt, "thermal");
   o.gyro_thermal = thermal_mode(opt, "gyro_thermal");

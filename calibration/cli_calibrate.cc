@@ -30,6 +30,12 @@ void add_calibrate_command(CLI::App& app, int& status) {
           std::printf("%s: not static, %.2f-%.2f s: %s\n", r.imu.c_str(), d.begin_s, d.end_s,
                       d.reason.c_str());
         }
+        for (const auto& m : r.report->models) {  // README "Model selection"
+          std::printf("%s: model: %s: %s\n", r.imu.c_str(), m.terms.c_str(), m.reason.c_str());
+        }
+        for (const auto& w : r.report->warnings) {
+          std::printf("%s: warning: %s\n", r.imu.c_str(), w.c_str());
+        }
       }
     }
     bool failed = false;

@@ -6,96 +6,15 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
 #include "calibration_internal.hpp"
+#include "gyro_residual.hpp"
 
 namespace fusegraph::calib {
 namespace {
-
-inline double scalar(double v) { return v; }
-template <typename J>
-double scalar(const J& v) {
-  return v.a;
-}
-
-// One transition between static poses i and i+1: bias-removed raw gyro samples d_j(t) (row-major,
-// n × m), the calibrated gravity directions u_i, u_{i+1}. For each combo (one channel per axis)
-// the body rotation is integrated (ALGORITHM §3.4.2, exponential map on the trapezoid rate) and
-// the residual is (R_{i→i+1}ᵀ u_i − u_{i+1}) / σ. Blocks: [k_0..k_{m−1}] signed gains, then
-// (optionally) the 6 off-diagonal terms of T_g.
-struct TransitionResidual {
-  const ChannelLayout* layout;
-  std::vector<double> d;
-  std::size_t m;
-  double dt;
-  Eigen::Vector3d u0, u1;
-  double sigma;
-  bool misalignment;
-  bool full_turn = false;  // known whole number of turns: R must be the identity
-
-  template <typename T>
-  void rate(const T* k, const T* t, std::size_t row, const std::array<int, 3>& c, T* w) const {
-    T x[3];
-    for (int a = 0; a < 3; ++a) x[a] = T(d[row * m + static_cast<std::size_t>(c[a])]) / k[c[a]];
-    if (misalignment) {
-      w[0] = x[0] + t[0] * x[1] + t[1] * x[2];
-      w[1] = t[2] * x[0] + x[1] + t[3] * x[2];
-      w[2] = t[4] * x[0] + t[5] * x[1] + x[2];
-    } else {
-      w[0] = x[0], w[1] = x[1], w[2] = x[2];
-    }
-  }
-
-  template <typename T>
-  bool operator()(T const* const* p, T* r) const {
-    const T* k = p[0];
-    const T* t = misalignment ? p[1] : nullptr;
-    const std::size_t n = d.size() / m;
-    int out = 0;
-    for (const auto& c : layout->combos) {
-      T q[4] = {T(1), T(0), T(0), T(0)};  // body(t) → body(t_i), w first
-      T w0[3], w1[3];
-      rate(k, t, 0, c, w0);
-      for (std::size_t i = 1; i < n; ++i) {
-        rate(k, t, i, c, w1);
-        T h[3];
-        for (int a = 0; a < 3; ++a) h[a] = T(0.5 * dt) * (w0[a] + w1[a]) * T(0.5);  // θ/2
-        const T h2 = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
-        // exp([0, h]) to fourth order: |θ| per sample is small (< 0.1 rad).
-        const T cw = T(1) - h2 / T(2) + h2 * h2 / T(24);
-        const T sv = T(1) - h2 / T(6) + h2 * h2 / T(120);
-        const T e[4] = {cw, sv * h[0], sv * h[1], sv * h[2]};
-        const T nq[4] = {q[0] * e[0] - q[1] * e[1] - q[2] * e[2] - q[3] * e[3],
-                         q[0] * e[1] + q[1] * e[0] + q[2] * e[3] - q[3] * e[2],
-                         q[0] * e[2] - q[1] * e[3] + q[2] * e[0] + q[3] * e[1],
-                         q[0] * e[3] + q[1] * e[2] - q[2] * e[1] + q[3] * e[0]};
-        for (int a = 0; a < 4; ++a) q[a] = nq[a];
-        for (int a = 0; a < 3; ++a) w0[a] = w1[a];
-      }
-      const T norm = ceres::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      for (auto& v : q) v = v / norm;
-      if (full_turn) {  // rotation vector of R ≈ 2·sign(w)·vec(q), near the identity
-        const double sgn = scalar(q[0]) < 0.0 ? -2.0 : 2.0;
-        for (int a = 1; a < 4; ++a) r[out++] = T(sgn) * q[a] / T(sigma);
-        continue;
-      }
-      // Rᵀ u0 with R = R(q): rotate by the conjugate.
-      const T vx = T(u0.x()), vy = T(u0.y()), vz = T(u0.z());
-      const T w = q[0], x = -q[1], y = -q[2], z = -q[3];
-      const T tx = T(2) * (y * vz - z * vy), ty = T(2) * (z * vx - x * vz),
-              tz = T(2) * (x * vy - y * vx);
-      const T rx = vx + w * tx + (y * tz - z * ty);
-      const T ry = vy + w * ty + (z * tx - x * tz);
-      const T rz = vz + w * tz + (x * ty - y * tx);
-      r[out++] = (rx - T(u1.x())) / T(sigma);
-      r[out++] = (ry - T(u1.y())) / T(sigma);
-      r[out++] = (rz - T(u1.z())) / T(sigma);
-    }
-    return true;
-  }
-};
 
 Eigen::Vector3d gravity_direction(const StaticPose& p, const ImuSensorCalibration& accel,
                                   double t_ref) {
@@ -134,7 +53,10 @@ ImuSensorCalibration fit_gyro_offsets(const std::vector<StaticPose>& poses,
     const RobustFit fit = huber_fit(a, y);
     const Eigen::VectorXd& x = fit.x;
     const Eigen::MatrixXd& ata_inv = fit.normal_inverse;
-    const double var = fit.residual_variance;
+    // The Student-t posterior's std (README "Standard deviations"): s² is estimated from
+    // ν = intervals − p residuals.
+    const double nu = static_cast<double>(poses.size() - p);
+    const double var = fit.residual_variance * (nu > 2.0 ? nu / (nu - 2.0) : 1.0);
     ImuChannelCalibration c;
     c.axis = o.gyro_axes[j];
     c.gain = o.gyro_nominal.empty() ? 1.0 : std::fabs(o.gyro_nominal[j]);
@@ -156,9 +78,15 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
   // Known full turns (Ferraris-style protocol, [E]): the rotation over the segment is identity.
   auto make_segment = [&](const Interval& span, const Eigen::Vector3d& u0,
                           const Eigen::Vector3d& u1, bool full_turn) {
-    TransitionResidual tr{
-        nullptr,  {}, m, 1.0 / log.sample_rate, u0, u1, o.sigma_rotation, o.gyro_misalignment,
-        full_turn};
+    TransitionResidual tr{nullptr,
+                          {},
+                          m,
+                          1.0 / log.sample_rate,
+                          u0,
+                          u1,
+                          o.sigma_rotation,
+                          o.gyro_misalignment == Choice::kOn,
+                          full_turn};
     tr.d.reserve(span.length() * m);
     bool saturated = false;
     for (std::size_t s = span.begin; s < span.end; ++s) {
@@ -202,7 +130,8 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
     turns.push_back(std::move(tr));
   }
 
-  const std::size_t params = m + (o.gyro_misalignment ? 6 : 0);
+  const bool misaligned = o.gyro_misalignment == Choice::kOn;
+  const std::size_t params = m + (misaligned ? 6 : 0);
   const ChannelLayout layout = make_layout(o.gyro_axes, o.gyro_nominal, "gyroscope");
   const std::size_t per = 3 * layout.combos.size();
   for (auto& tr : transitions) tr.layout = &layout;
@@ -324,12 +253,12 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
 
   ceres::Problem problem;
   std::vector<double*> blocks = {k.data()};
-  if (o.gyro_misalignment) blocks.push_back(t.data());
+  if (misaligned) blocks.push_back(t.data());
   for (const auto& tr : transitions) {
     auto* cost =
         new ceres::DynamicAutoDiffCostFunction<TransitionResidual, 10>(new TransitionResidual(tr));
     cost->AddParameterBlock(static_cast<int>(m));
-    if (o.gyro_misalignment) cost->AddParameterBlock(6);
+    if (misaligned) cost->AddParameterBlock(6);
     cost->SetNumResiduals(static_cast<int>(per));
     problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_scale), blocks);
   }
@@ -339,16 +268,32 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
   const double n_res = static_cast<double>(transitions.size() * per);
   fit.residual_rms = o.sigma_rotation * std::sqrt(2.0 * stats.final_cost / n_res);
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<double> c(m * m, 0.0);
-  const double dof = n_res - static_cast<double>(params);
-  const double factor = dof > 0.0 ? 2.0 * stats.final_cost / dof : 1.0;
-  const std::vector<std::pair<const double*, const double*>> cov_blocks = {{k.data(), k.data()}};
-  const bool have_cov =
-      cov.Compute(cov_blocks, &problem) && cov.GetCovarianceBlock(k.data(), k.data(), c.data());
+  // ALGORITHM §3.4 [E], README "Standard deviations": a rotation residual R^T u_i − u_{i+1} is a
+  // difference of unit vectors, so it has 2 independent components per channel combination (the
+  // one along u_{i+1} is of second order); a known turn's rotation vector has 3.
+  const double equations = static_cast<double>(layout.combos.size()) *
+                           (2.0 * fit.transitions_used + 3.0 * fit.turns_used);
+  std::vector<BlockColumns> columns = {{k.data(), {}}};
+  for (std::size_t j = 0; j < m; ++j) columns[0].index.push_back(static_cast<int>(j));
+  if (misaligned) columns.push_back({t.data(), {0, 1, 2, 3, 4, 5}});
+  const Uncertainty u = estimate_uncertainty(problem, columns, equations);
+  fit.stats = u.stats;
+  Eigen::MatrixXd relative = u.covariance.topLeftCorner(static_cast<long>(m), static_cast<long>(m));
+  for (std::size_t j = 0; j < m; ++j) {
+    const bool ok = u.determined[0][j];
+    fit.stats.gain_rel_std.push_back(ok ? u.stddev[0][j] / std::fabs(k[j])
+                                        : std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < m; ++i) {
+      relative(static_cast<long>(i), static_cast<long>(j)) /= std::fabs(k[i] * k[j]);
+    }
+  }
+  fit.stats.gain_condition = condition_number(relative);  // of the covariance = of its inverse
+  if (misaligned) {
+    const int at[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+    for (int i = 0; i < 6; ++i) {
+      fit.stats.misalignment_std(at[i][0], at[i][1]) = u.stddev[1][static_cast<std::size_t>(i)];
+    }
+  }
   Eigen::Vector3d axis_sign = Eigen::Vector3d::Zero();
   for (std::size_t j = 0; j < m; ++j) {
     const double sgn = k[j] < 0.0 ? -1.0 : 1.0;
@@ -359,7 +304,7 @@ GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& pos
     }
     axis_sign[a] = sgn;
     gyro.channels[j].gain = std::fabs(k[j]);
-    gyro.channels[j].gain_std = have_cov ? std::sqrt(std::max(0.0, c[j * m + j] * factor)) : 0.0;
+    gyro.channels[j].gain_std = u.stddev[0][j];  // 0 (not known) where not determined
   }
   Eigen::Matrix3d tg = Eigen::Matrix3d::Identity();
   tg << 1, t[0], t[1], t[2], 1, t[3], t[4], t[5], 1;

@@ -114,29 +114,6 @@ SolveStats solve(ceres::Problem& problem) {
   return s;
 }
 
-std::vector<std::array<double, 3>> block_stddevs(ceres::Problem& problem,
-                                                 const std::vector<double*>& blocks, std::size_t m,
-                                                 const SolveStats& stats, std::size_t residuals) {
-  std::vector<std::array<double, 3>> out(m, {0.0, 0.0, 0.0});
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;  // pseudo-inverse: fixed directions (β held at 0) get zero variance
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (std::size_t j = 0; j < m; ++j) pairs.emplace_back(blocks[j], blocks[j]);
-  if (!cov.Compute(pairs, &problem)) return out;
-  int free = 0;
-  for (double* b : blocks) free += problem.ParameterBlockTangentSize(b);
-  const double dof = static_cast<double>(residuals) - static_cast<double>(free);
-  const double factor = dof > 0.0 ? 2.0 * stats.final_cost / dof : 1.0;
-  for (std::size_t j = 0; j < m; ++j) {
-    double c[9];
-    if (!cov.GetCovarianceBlock(blocks[j], blocks[j], c)) continue;
-    for (std::size_t i = 0; i < 3; ++i) out[j][i] = std::sqrt(std::max(0.0, c[4 * i] * factor));
-  }
-  return out;
-}
-
 RobustFit huber_fit(const Eigen::MatrixXd& a, const Eigen::VectorXd& y) {
   constexpr double kHuber = 2.5;  // in units of the robust scale
   constexpr int kIterations = 20;

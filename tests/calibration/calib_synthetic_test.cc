@@ -169,7 +169,7 @@ TEST(CalibSynthetic, AccelerometerMisalignmentIsRecovered) {
   synthetic::Truth truth = synthetic::triad_truth();
   truth.accel_misalignment << 1, 0.012, -0.008, 0, 1, 0.005, 0, 0, 1;  // imu_tk's triangular T
   auto o = synthetic::options_for(truth);
-  o.accel_misalignment = true;
+  o.accel_misalignment = fusegraph::calib::Choice::kOn;
   const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
   const Eigen::Matrix3d& t = r.calibration.accelerometer.misalignment;
   std::printf("misalignment error %.2e\n", (t - truth.accel_misalignment).cwiseAbs().maxCoeff());
@@ -179,7 +179,7 @@ TEST(CalibSynthetic, AccelerometerMisalignmentIsRecovered) {
               1e-4);
   }
   // Without the misalignment term the same data leave a visible residual.
-  o.accel_misalignment = false;
+  o.accel_misalignment = fusegraph::calib::Choice::kOff;
   const auto plain = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
   EXPECT_GT(plain.calibration.accelerometer.residual_rms,
             5 * r.calibration.accelerometer.residual_rms);
@@ -189,7 +189,7 @@ TEST(CalibSynthetic, GyroMisalignmentIsRecovered) {
   synthetic::Truth truth = synthetic::triad_truth();
   truth.gyro_misalignment << 1, 0.01, -0.006, -0.004, 1, 0.008, 0.007, -0.003, 1;
   auto o = synthetic::options_for(truth);
-  o.gyro_misalignment = true;
+  o.gyro_misalignment = fusegraph::calib::Choice::kOn;
   const auto r = fusegraph::calib::calibrate_imu(synthetic::generate(truth), o);
   const Eigen::Matrix3d& t = r.calibration.gyroscope.misalignment;
   const double err = (t - truth.gyro_misalignment).cwiseAbs().maxCoeff();

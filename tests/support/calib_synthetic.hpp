@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -33,6 +34,13 @@ struct Truth {
   Eigen::Matrix3d accel_misalignment = Eigen::Matrix3d::Identity();  // x_body = T · x_axes
   Eigen::Matrix3d gyro_misalignment = Eigen::Matrix3d::Identity();
   unsigned seed = 7;
+  // A real session's structure (issue 16 item 2): the poses in order (empty: the six faces,
+  // then random tilts); a hand that sways at rest, amplitude in rad per axis (0: still); and
+  // full turns (360° about the world vertical, Ferraris) after the holds of these pose indices.
+  std::vector<Eigen::Quaterniond> pose_list;
+  double sway = 0.0;
+  std::vector<int> turn_after;
+  double turn_s = 4.0;
 };
 
 inline Truth seed4_truth() {
@@ -76,7 +84,9 @@ inline std::vector<Eigen::Quaterniond> poses(int count, std::mt19937& rng) {
   return out;
 }
 
-inline fusegraph::calib::ImuLog generate(const Truth& t) {
+/// The session of `t`. With `turns`, the spans of the full turns (s), 0.2 s into the holds.
+inline fusegraph::calib::ImuLog generate(
+    const Truth& t, std::vector<fusegraph::calib::TurnSegment>* turns = nullptr) {
   std::mt19937 rng(t.seed);
   std::normal_distribution<double> na(0.0, t.accel_noise), ng(0.0, t.gyro_noise);
   fusegraph::calib::ImuLog log;
@@ -106,15 +116,48 @@ inline fusegraph::calib::ImuLog generate(const Truth& t) {
     log.temperature.push_back(temp);
     log.time.push_back(static_cast<double>(log.time.size()) * dt);
   };
-  const std::vector<Eigen::Quaterniond> pose = poses(t.poses_per_temperature, rng);
+  const std::vector<Eigen::Quaterniond> pose =
+      t.pose_list.empty() ? poses(t.poses_per_temperature, rng) : t.pose_list;
+  const int count = static_cast<int>(pose.size());
   Eigen::Quaterniond q = pose[0];
+  // A rest of n samples at q: still, or swaying as q·Exp(s(t)) with s = w·Σ a·sin(2π f t + φ),
+  // w = sin²(π τ) so that it starts and ends at q at rest; body rate J_r(s)·ṡ ≈ ṡ − s × ṡ / 2.
+  auto rest = [&](int n, double temp) {
+    if (t.sway <= 0.0) {
+      for (int i = 0; i < n; ++i) emit(q, Eigen::Vector3d::Zero(), temp);
+      return;
+    }
+    std::uniform_real_distribution<double> freq(0.3, 1.5), phase(0.0, 2.0 * std::numbers::pi);
+    Eigen::Vector3d f[2], ph[2];
+    for (int k = 0; k < 2; ++k) {
+      for (int a = 0; a < 3; ++a) f[k][a] = freq(rng), ph[k][a] = phase(rng);
+    }
+    const double length = n / t.rate;
+    for (int i = 0; i < n; ++i) {
+      const double time = (i + 0.5) / t.rate, tau = time / length;
+      const double w = std::pow(std::sin(std::numbers::pi * tau), 2);
+      const double wdot = std::numbers::pi * std::sin(2.0 * std::numbers::pi * tau) / length;
+      Eigen::Vector3d g = Eigen::Vector3d::Zero(), gdot = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 2; ++k) {
+        for (int a = 0; a < 3; ++a) {
+          const double arg = 2.0 * std::numbers::pi * f[k][a] * time + ph[k][a];
+          g[a] += t.sway / std::sqrt(2.0) * std::sin(arg);
+          gdot[a] += t.sway / std::sqrt(2.0) * 2.0 * std::numbers::pi * f[k][a] * std::cos(arg);
+        }
+      }
+      const Eigen::Vector3d s = w * g, sdot = wdot * g + w * gdot;
+      const double an = s.norm();
+      const Eigen::Quaterniond qi = q * (an > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(an, s / an))
+                                                : Eigen::Quaterniond::Identity());
+      emit(qi, sdot - 0.5 * s.cross(sdot), temp);
+    }
+  };
   const int init = static_cast<int>(t.init_s * t.rate);
-  for (int i = 0; i < init; ++i) emit(q, Eigen::Vector3d::Zero(), t.temperatures[0]);
+  rest(init, t.temperatures[0]);
   const int hold = static_cast<int>(t.hold_s * t.rate), move = static_cast<int>(t.move_s * t.rate);
   for (std::size_t b = 0; b < t.temperatures.size(); ++b) {
-    for (int p = 0; p < t.poses_per_temperature; ++p) {
-      const Eigen::Quaterniond& target =
-          pose[static_cast<std::size_t>((p + 1) % t.poses_per_temperature)];
+    for (int p = 0; p < count; ++p) {
+      const Eigen::Quaterniond& target = pose[static_cast<std::size_t>((p + 1) % count)];
       const Eigen::AngleAxisd delta(q.conjugate() * target);  // body-frame rotation vector φ
       const Eigen::Vector3d phi = delta.angle() * delta.axis();
       for (int i = 0; i < move; ++i) {
@@ -129,7 +172,25 @@ inline fusegraph::calib::ImuLog generate(const Truth& t) {
         emit(qi, sdot * phi, t.temperatures[b]);
       }
       q = target;
-      for (int i = 0; i < hold; ++i) emit(q, Eigen::Vector3d::Zero(), t.temperatures[b]);
+      rest(hold, t.temperatures[b]);
+      if (std::find(t.turn_after.begin(), t.turn_after.end(), (p + 1) % count) ==
+          t.turn_after.end()) {
+        continue;
+      }
+      // A full turn about the world vertical: q·Exp(α(τ)·b), b = the vertical in the body,
+      // α = 2π(3τ² − 2τ³); then a hold at the same pose.
+      const Eigen::Vector3d axis = q.conjugate() * Eigen::Vector3d::UnitZ();
+      const int n = static_cast<int>(t.turn_s * t.rate);
+      const double begin = static_cast<double>(log.time.size()) * dt;
+      for (int i = 0; i < n; ++i) {
+        const double tau = (i + 0.5) / n;
+        const double angle = 2.0 * std::numbers::pi * tau * tau * (3 - 2 * tau);
+        const double rate = 2.0 * std::numbers::pi * 6 * tau * (1 - tau) / t.turn_s;
+        emit(q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), rate * axis,
+             t.temperatures[b]);
+      }
+      if (turns) turns->push_back({begin - 0.2, static_cast<double>(log.time.size()) * dt + 0.2});
+      rest(hold, t.temperatures[b]);
     }
   }
   return log;

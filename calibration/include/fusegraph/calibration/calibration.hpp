@@ -13,6 +13,7 @@
 // what is missing (e.g. "found 4 static intervals, need at least 7").
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
@@ -107,7 +108,10 @@ struct Saturation {
   bool saturated(double v) const { return v <= low || v >= high; }
 };
 
-enum class ThermalMode { kAuto, kOff, kOn };
+/// auto: decided from the data (thermal: the temperature spread; misalignment: an F-test of the
+/// fits without and with the terms, ALGORITHM §3.3/§3.4 extras), off, on.
+enum class Choice { kAuto, kOff, kOn };
+using ThermalMode = Choice;
 
 /// A stretch of the log [begin, end) s in which the IMU turns a whole number of times and ends
 /// where it started (the Ferraris protocol of the imucal data: 360° about each axis). The gyro
@@ -125,19 +129,35 @@ struct CalibrationOptions {
   std::vector<double> gyro_nominal;     // signed nominal gain per channel (raw per rad/s)
   double gravity = 9.80665;             // m/s²
   double temperature_reference = 25.0;  // °C
-  bool accel_misalignment = false;      // §3.3 upper-triangular T (3 parameters)
-  bool gyro_misalignment = false;       // 6 off-diagonal terms of the gyro T
-  bool gyro_gain = true;                // estimate k_ω from rotations (else keep the nominal)
+  // §3.3 upper-triangular T (3 parameters) and the 6 off-diagonal terms of the gyro T. The fit
+  // functions fit them when kOn; calibrate_imu decides kAuto (README "Model selection").
+  Choice accel_misalignment = Choice::kAuto;
+  Choice gyro_misalignment = Choice::kAuto;
+  double model_alpha = 0.01;  // significance level of the model-selection F-test
+  bool gyro_gain = true;      // estimate k_ω from rotations (else keep the nominal)
   ThermalMode accel_thermal = ThermalMode::kAuto;
   ThermalMode gyro_thermal = ThermalMode::kAuto;
   double thermal_min_spread = 3.0;      // °C of interval temperatures needed to identify β
   double huber_scale = 3.0;             // in units of σ (residuals are divided by σ)
   double sigma_gravity = 0.01;          // m/s², expected gravity residual
   double sigma_rotation = 0.01;         // expected direction residual (rad)
+  double weak_gain = 1e-3;              // relative σ of a gain above which the report warns
   std::vector<TurnSegment> gyro_turns;  // known full turns (optional)
   Saturation accel_saturation;
   Saturation gyro_saturation;
   StaticDetectorOptions detector;
+};
+
+/// What a least-squares fit leaves for the model selection and the weak-parameter check.
+struct FitStatistics {
+  double rss = 0.0;         // Σ r² of the plain (not robustified) residuals, in units of their σ
+  double equations = 0.0;   // independent residual components (2 per rotation: a unit vector)
+  double parameters = 0.0;  // free parameters
+  double variance_factor = 1.0;      // s² = Σ ρ(r²) / ν, ν = equations − parameters
+  double t_factor = 1.0;             // √(ν/(ν − 2)): the Student-t posterior's std (ν > 2)
+  double gain_condition = 0.0;       // condition number of the gains' information (relative units)
+  std::vector<double> gain_rel_std;  // σ_k / k per channel; +inf where not determined
+  Eigen::Matrix3d misalignment_std = Eigen::Matrix3d::Zero();  // 1σ of the fitted terms
 };
 
 /// What the accelerometer solve returns.
@@ -146,10 +166,14 @@ struct AccelFit {
   double cost_per_interval = 0.0;
   int iterations = 0;
   std::vector<double> norm_errors;  // |â| − g per pose, m/s² (fused, after misalignment)
+  FitStatistics stats;
 };
 
-/// ALGORITHM §3.3. `poses` are static interval means. Throws if there are too few.
-AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const CalibrationOptions& o);
+/// ALGORITHM §3.3. `poses` are static interval means. Throws if there are too few. `noise`
+/// (optional): the white noise per sample of each channel, raw units, for the σ floor (README
+/// "Standard deviations").
+AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const CalibrationOptions& o,
+                           const std::vector<double>& noise = {});
 
 /// ALGORITHM §3.4.1: gyro offsets (and β) from static means, linear LS.
 ImuSensorCalibration fit_gyro_offsets(const std::vector<StaticPose>& poses,
@@ -165,12 +189,23 @@ struct GyroGainFit {
   /// 0: the solve started from the nominal gains. Else the nominal could not explain a quarter of
   /// the rotations, and it started from the nominal (or 1) times this scale, found from the data.
   double gain_scale_from_data = 0.0;
+  FitStatistics stats;
 };
 /// ALGORITHM §3.4.2: refines gyro.channels[*].gain (and misalignment) in place from the
 /// rotations between consecutive poses. Needs the calibrated accelerometer `accel`.
 GyroGainFit fit_gyro_gains(const ImuLog& log, const std::vector<StaticPose>& poses,
                            const ImuSensorCalibration& accel, double temperature_reference,
                            const CalibrationOptions& o, ImuSensorCalibration& gyro);
+
+/// How calibrate_imu chose a set of optional terms (README "Model selection").
+struct ModelDecision {
+  std::string terms;            // "accelerometer.misalignment" or "gyroscope.misalignment"
+  Choice mode = Choice::kAuto;  // what the job asked for
+  bool enabled = false;         // what was fitted
+  double f = 0.0, f_critical = 0.0, p_value = 1.0;  // the F-test (auto only)
+  double df1 = 0.0, df2 = 0.0;
+  std::string reason;  // one line: the statistic and its threshold, or why it was not tested
+};
 
 /// The whole calibration of one log, with the diagnostics printed in the summary.
 struct CalibrationReport {
@@ -183,9 +218,17 @@ struct CalibrationReport {
   GyroGainFit gyro_fit;
   std::vector<Interval> static_spans;
   std::vector<DroppedInterval> dropped;  // accelerometer-static stretches the gyro refused
+  std::vector<ModelDecision> models;     // accelerometer, then gyroscope misalignment
+  std::vector<std::string> warnings;     // weakly determined parameters, by name, and what to do
+  FitStatistics accel_stats, gyro_stats;
 };
 
 CalibrationReport calibrate_imu(const ImuLog& log, const CalibrationOptions& o);
+
+/// P(F > f) for F ~ F(d1, d2) (regularized incomplete beta, continued fraction).
+double f_distribution_survival(double f, double d1, double d2);
+/// The f with P(F > f) = alpha, F ~ F(d1, d2) (the F-test's critical value).
+double f_distribution_critical(double alpha, double d1, double d2);
 
 /// Interval means, dropping intervals with saturated samples (counted in `saturated`).
 std::vector<StaticPose> pose_means(const ImuLog& log, const std::vector<Interval>& spans,
