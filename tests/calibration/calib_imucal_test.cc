@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
 
 #include "fusegraph/calibration/calibration.hpp"
 #include "fusegraph/io/csv.hpp"
@@ -109,6 +110,16 @@ TEST(CalibImucal, MatchesReferenceCalibration) {
   std::printf("  rotations used %d, rejected %d\n", r.gyro_fit.transitions_used,
               r.gyro_fit.transitions_rejected);
   EXPECT_GE(r.gyro_fit.transitions_rejected, 5);
+  // Model selection (issue 16 item 4): 7 intervals cannot identify 3 more accelerometer terms
+  // (6 + 3 parameters), and 3 turns give 9 equations for 3 gains + 6 gyro terms, so auto keeps
+  // the simple model that the reference was matched with; the report says why.
+  ASSERT_EQ(r.models.size(), 2u);
+  for (const auto& m : r.models) {
+    std::printf("  model %s: %s\n", m.terms.c_str(), m.reason.c_str());
+    EXPECT_FALSE(m.enabled) << m.terms;
+    EXPECT_NE(m.reason.find("do not identify"), std::string::npos) << m.reason;
+  }
+  for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
 TEST(CalibImucal, NonNumericCellNamesLineAndColumn) {
