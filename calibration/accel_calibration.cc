@@ -201,6 +201,7 @@ AccelFit fit_accelerometer(const std::vector<StaticPose>& poses, const Calibrati
       problem, columns, static_cast<double>(poses.size() * static_cast<std::size_t>(per)),
       noise_variances(poses, layout, params, o, noise));
   fit.stats = u.stats;
+  fit.stats.noise_floor = noise.size() == m;
   for (std::size_t j = 0; j < m; ++j) {
     fit.stats.gain_rel_std.push_back(u.determined[j][0] ? u.stddev[j][0] / params[j][0]
                                                         : std::numeric_limits<double>::infinity());

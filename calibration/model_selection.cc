@@ -92,11 +92,14 @@ void weak_gain_warnings(const char* sensor, const ImuSensorCalibration& s,
     }
     warnings.push_back(std::move(w));
   }
-  if (stats.equations - stats.parameters <= 2.0 && stats.parameters > 0.0) {
+  if (!stats.scale_from_residuals && stats.parameters > 0.0) {
     warnings.push_back(std::string(sensor) + ": " + num(stats.equations) +
                        " independent equations for " + num(stats.parameters) +
-                       " parameters; the standard deviations assume the a-priori residual sigma "
-                       "(record more poses)");
+                       " parameters cannot estimate the scale of the residuals; the standard "
+                       "deviations are " +
+                       (stats.noise_floor ? "the white noise measured at rest, propagated"
+                                          : "from the a-priori sigma") +
+                       ", blind to any other error (record more poses)");
   }
 }
 

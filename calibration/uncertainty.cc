@@ -130,11 +130,17 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Bloc
   }
   for (long c = 0; c < p; ++c)
     if (scale[c] == 0.0) column_ok[static_cast<std::size_t>(c)] = false;
-  const double factor = u.stats.t_factor * u.stats.t_factor * u.stats.variance_factor;
+  // With ν ≤ 2 the residuals cannot estimate the scale: the measured noise alone (the floor
+  // below) when it is known, else the residuals' a-priori σ (s² = 1).
+  const bool have_prior = static_cast<long>(prior_variance.size()) == j.rows();
+  u.stats.scale_from_residuals = dof > 2.0;
+  const double factor = u.stats.scale_from_residuals || !have_prior
+                            ? u.stats.t_factor * u.stats.t_factor * u.stats.variance_factor
+                            : 0.0;
   const Eigen::MatrixXd h_inv = scale.asDiagonal() * pinv * scale.asDiagonal();
   u.covariance = factor * h_inv;
   Eigen::VectorXd floor = Eigen::VectorXd::Zero(p);  // the measured noise, propagated
-  if (static_cast<long>(prior_variance.size()) == j.rows()) {
+  if (have_prior) {
     const Eigen::Map<const Eigen::VectorXd> v(prior_variance.data(), j.rows());
     floor = (h_inv * (j.transpose() * v.asDiagonal() * j) * h_inv).diagonal();
   }

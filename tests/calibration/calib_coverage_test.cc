@@ -1,6 +1,6 @@
 // Issue 16 item 2: are the reported standard deviations honest? Simulated sessions with the
-// structure of a real one (30 s of rest, 12 hand-placed poses at one temperature, a hand that
-// sways by ~0.06° while "at rest", white noise as the simulator's), with and without three
+// structure of a real one (30 s of rest, 12 (or 6) hand-placed poses at one temperature, a hand
+// that sways by ~0.06° while "at rest", white noise as the simulator's), with and without three
 // known full turns (Ferraris), over 50 seeds. For every calibrated channel parameter (gains and
 // offsets of both sensors) the error against the simulated truth is compared with the reported σ.
 //
@@ -44,8 +44,9 @@ struct Tally {
   }
 };
 
-synthetic::Truth session(unsigned seed, bool turns) {
+synthetic::Truth session(unsigned seed, bool turns, int poses) {
   synthetic::Truth t = synthetic::triad_truth();
+  t.poses_per_temperature = poses;
   t.temperatures = {25.0};  // β cannot be identified and is fixed at 0: the truth's T − 25 = 0
   t.sway = 1e-3;            // rad per axis, ~0.06°: a hand-placed IMU is never quite still
   t.seed = seed;
@@ -54,9 +55,9 @@ synthetic::Truth session(unsigned seed, bool turns) {
 }
 
 // Tallies of accel gain, accel offset, gyro gain, gyro offset.
-void run(bool turns, Tally (&tally)[4]) {
+void run(bool turns, int poses, Tally (&tally)[4]) {
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
-    const synthetic::Truth truth = session(seed, turns);
+    const synthetic::Truth truth = session(seed, turns, poses);
     std::vector<fusegraph::calib::TurnSegment> segments;
     const fusegraph::calib::ImuLog log = synthetic::generate(truth, &segments);
     fusegraph::calib::CalibrationOptions o = synthetic::options_for(truth);
@@ -76,9 +77,9 @@ void run(bool turns, Tally (&tally)[4]) {
   }
 }
 
-void check(const char* what, bool turns) {
+void check(const char* what, bool turns, int poses) {
   Tally tally[4];
-  run(turns, tally);
+  run(turns, poses, tally);
   const char* kinds[4] = {"accel gain", "accel offset", "gyro gain", "gyro offset"};
   int inside = 0, total = 0;
   for (int k = 0; k < 4; ++k) {
@@ -96,6 +97,12 @@ void check(const char* what, bool turns) {
 
 }  // namespace
 
-TEST(CalibCoverage, PosesOnlyTwoSigmaHoldsNinetyFivePercent) { check("poses only", false); }
+TEST(CalibCoverage, PosesOnlyTwoSigmaHoldsNinetyFivePercent) { check("poses only", false, 12); }
 
-TEST(CalibCoverage, PosesAndTurnsTwoSigmaHoldsNinetyFivePercent) { check("poses and turns", true); }
+TEST(CalibCoverage, PosesAndTurnsTwoSigmaHoldsNinetyFivePercent) {
+  check("poses and turns", true, 12);
+}
+
+// The issue's six-pose session without turns: 7 intervals leave the accelerometer ν = 1, too
+// few to estimate the residuals' scale; its σ are the measured noise's propagation.
+TEST(CalibCoverage, SixFacesTwoSigmaHoldsNinetyFivePercent) { check("six faces", false, 6); }

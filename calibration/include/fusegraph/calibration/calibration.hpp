@@ -155,6 +155,8 @@ struct FitStatistics {
   double parameters = 0.0;  // free parameters
   double variance_factor = 1.0;      // s² = Σ ρ(r²) / ν, ν = equations − parameters
   double t_factor = 1.0;             // √(ν/(ν − 2)): the Student-t posterior's std (ν > 2)
+  bool scale_from_residuals = true;  // false: ν ≤ 2, σ from the measured noise or a-priori σ
+  bool noise_floor = false;          // the σ are at least the measured noise's propagation
   double gain_condition = 0.0;       // condition number of the gains' information (relative units)
   std::vector<double> gain_rel_std;  // σ_k / k per channel; +inf where not determined
   Eigen::Matrix3d misalignment_std = Eigen::Matrix3d::Zero();  // 1σ of the fitted terms
