@@ -1,5 +1,6 @@
-// Model selection of the optional misalignment terms (issue 16 item 4, README "Model
-// selection") and the report's warnings about weakly determined gains (issue 16 item 2).
+// Model selection of the optional misalignment terms of ALGORITHM §3.3/§3.4 [L: imu_tk] (issue 16
+// item 4, README "Model selection") and the report's warnings about weakly determined gains (issue
+// 16 item 2).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
