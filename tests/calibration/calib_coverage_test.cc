@@ -66,7 +66,7 @@ void run(bool turns, int poses, Tally (&tally)[4]) {
     const fusegraph::ImuSensorCalibration* sensors[2] = {&r.calibration.accelerometer,
                                                          &r.calibration.gyroscope};
     const std::vector<synthetic::Channel>* truths[2] = {&truth.accel, &truth.gyro};
-    for (int s = 0; s < 2; ++s) {
+    for (std::size_t s = 0; s < 2; ++s) {
       for (std::size_t j = 0; j < truths[s]->size(); ++j) {
         const auto& c = sensors[s]->channels[j];
         const auto& t = (*truths[s])[j];
