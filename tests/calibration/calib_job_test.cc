@@ -94,6 +94,10 @@ TEST(CalibJob, BatchGoesOnPastAFailingLogAndWritesLoadableFiles) {
       EXPECT_TRUE(cal.accelerometer.channels[j].thermal_identified);
     }
     EXPECT_NEAR(*cal.temperature_min, 10.0, 1e-9);
+    // Issue 16 item 4: the file says how the model was chosen, the same lines as the report.
+    ASSERT_EQ(cal.model.size(), 2u);
+    EXPECT_EQ(cal.model, r.report->calibration.model);
+    EXPECT_EQ(cal.model[1].rfind("gyroscope.misalignment: ", 0), 0u) << cal.model[1];
   }
   EXPECT_EQ(ok, 2);
   const std::string table = summary_table(outcomes);
@@ -126,7 +130,13 @@ TEST(CalibJob, BatchGoesOnPastAFailingLogAndWritesLoadableFiles) {
   const auto logs = yaml->get("logs");
   ASSERT_EQ(logs->items.size(), 3u);
   int failed = 0;
-  for (const auto& item : logs->items) failed += item->get("status")->scalar == "failed";
+  for (const auto& item : logs->items) {
+    failed += item->get("status")->scalar == "failed";
+    if (item->get("status")->scalar == "ok") {  // and the summary lists the model per log
+      ASSERT_NE(item->get("model"), nullptr);
+      EXPECT_EQ(item->get("model")->items.size(), 2u);
+    }
+  }
   EXPECT_EQ(failed, 1);
   std::ifstream csv(files[0]);
   std::vector<std::vector<std::string>> cells;
