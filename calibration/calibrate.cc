@@ -93,7 +93,11 @@ ModelDecision fit_gyro_model(const ImuLog& log, const std::vector<StaticPose>& p
   try {
     full = fit_gyro_gains(log, poses, accel, o.temperature_reference, with, full_gyro);
   } catch (const CalibrationError& e) {
+    // The count is what matters here; the advice about rejected rotations that follows it in
+    // the error is for a failed calibration, and the simple model has just succeeded.
     why = e.what();
+    const std::size_t cut = why.find(" (2 per rotation, 1 per turn)");
+    if (cut != std::string::npos) why.resize(cut);
   }
   const bool identified = full && identified_terms(full->stats.misalignment_std, false);
   if (full && !identified) why = kNotIdentified;
