@@ -55,7 +55,7 @@ synthetic::Truth session(unsigned seed, bool turns, int poses) {
 }
 
 // Tallies of accel gain, accel offset, gyro gain, gyro offset.
-void run(bool turns, int poses, Tally (&tally)[4]) {
+void run(bool turns, int poses, Tally (&tally)[4], int& warned) {
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
     const synthetic::Truth truth = session(seed, turns, poses);
     std::vector<fusegraph::calib::TurnSegment> segments;
@@ -63,6 +63,9 @@ void run(bool turns, int poses, Tally (&tally)[4]) {
     fusegraph::calib::CalibrationOptions o = synthetic::options_for(truth);
     o.gyro_turns = segments;
     const fusegraph::calib::CalibrationReport r = fusegraph::calib::calibrate_imu(log, o);
+    for (const std::string& w : r.warnings) {
+      if (w.find(".gain (body") != std::string::npos) ++warned;
+    }
     const fusegraph::ImuSensorCalibration* sensors[2] = {&r.calibration.accelerometer,
                                                          &r.calibration.gyroscope};
     const std::vector<synthetic::Channel>* truths[2] = {&truth.accel, &truth.gyro};
@@ -79,7 +82,9 @@ void run(bool turns, int poses, Tally (&tally)[4]) {
 
 void check(const char* what, bool turns, int poses) {
   Tally tally[4];
-  run(turns, poses, tally);
+  int warned = 0;  // gains named as weakly determined (for the record: the σ decide)
+  run(turns, poses, tally, warned);
+  std::printf("%s: %d weak-gain warnings over %d sessions\n", what, warned, kSeeds);
   const char* kinds[4] = {"accel gain", "accel offset", "gyro gain", "gyro offset"};
   int inside = 0, total = 0;
   for (int k = 0; k < 4; ++k) {
