@@ -136,6 +136,10 @@ LogOutcome calibrate_log(const CalibrationJob& job, const std::string& log_path)
         std::snprintf(note, sizeof note, "not static, %.2f-%.2f s: ", d.begin_s, d.end_s);
         out.notes.push_back(note + d.reason);
       }
+      out.model = report.calibration.model;
+      out.warnings = report.calibration.warnings;
+      for (const auto& m : out.model) out.notes.push_back("model: " + m);
+      for (const auto& w : out.warnings) out.notes.push_back("warning: " + w);
       out.report = std::move(report);
     }
     out.parameters = summary_parameters(out);
@@ -163,6 +167,8 @@ void write_log_files(const CalibrationJob& job, LogOutcome& outcome) {
     outcome.output.clear();
     if (written == 0) outcome.noise_output.clear();  // as if it failed before naming it
     outcome.notes.clear();
+    outcome.model.clear();
+    outcome.warnings.clear();
   }
   outcome.seconds += seconds_since(start);
 }

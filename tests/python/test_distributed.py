@@ -286,8 +286,10 @@ def test_batch_calibration_writes_the_cli_files(local_cluster, tmp_path):
 
 
 def untimed(table, who):
-    """calibrate's printed table with its time_s column blanked and `who` named WHO."""
-    header, *lines = table.replace(who, "WHO").splitlines()
+    """calibrate's printed table with its time_s column blanked and the output folder and the
+    job file of `who` named WHO."""
+    header, *lines = table.replace("out_" + who, "out_WHO").replace(who + ".yaml",
+                                                                    "WHO.yaml").splitlines()
     start = header.index("time_s") - 2
     end = header.index("time_s") + len("time_s")
     return [header] + [line[:start] + " " * (end - start) + line[end:] if len(line) > end

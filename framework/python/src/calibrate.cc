@@ -37,6 +37,8 @@ py::dict outcome_dict(const calib::LogOutcome& r, bool with_files) {
   figures["gyro_rms"] = r.figures.gyro_rms;
   figures["thermal"] = r.figures.thermal;
   d["figures"] = figures;
+  d["model"] = r.model;
+  d["warnings"] = r.warnings;
   d["notes"] = r.notes;
   return d;
 }
@@ -78,6 +80,8 @@ calib::LogOutcome outcome_of(const py::dict& d) {
     r.figures.gyro_rms = get<double>(f, "gyro_rms", 0.0);
     r.figures.thermal = get<bool>(f, "thermal", false);
   }
+  r.model = get<std::vector<std::string>>(d, "model", {});
+  r.warnings = get<std::vector<std::string>>(d, "warnings", {});
   r.notes = get<std::vector<std::string>>(d, "notes", {});
   return r;
 }

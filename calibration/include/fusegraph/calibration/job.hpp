@@ -66,7 +66,11 @@ struct LogOutcome {
   std::vector<OutputFile> files;
   std::vector<std::pair<std::string, double>> parameters;  // summarize_batch's, in file order
   LogFigures figures;
-  std::vector<std::string> notes;  // what the static detection refused ("not static, ...")
+  std::vector<std::string> model;  // the model chosen, "terms: reason" (README "Model selection")
+  std::vector<std::string> warnings;  // the weakly determined parameters, by name
+  // What the static detection refused ("not static, ..."), then the model ("model: ...") and
+  // the warnings ("warning: ..."), one line each: what the CLI prints after the table.
+  std::vector<std::string> notes;
   bool ok() const { return error.empty(); }
 };
 
