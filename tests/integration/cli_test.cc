@@ -130,6 +130,12 @@ TEST_F(Cli, PluginsListsTypesAndDescribesOne) {
   ASSERT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find('k'), std::string::npos);
   EXPECT_NE(one.out.find("default [1]"), std::string::npos) << one.out;
+  // The host's source of fusegraph::Pipeline is listed with the plugins, from libfusegraph.
+  EXPECT_NE(all.out.find("\ninput "), std::string::npos) << all.out;
+  Result input = run("plugins input");
+  ASSERT_EQ(input.status, 0) << input.err;
+  EXPECT_NE(input.out.find("from libfusegraph"), std::string::npos) << input.out;
+  EXPECT_NE(input.out.find("outputs.<port>.type"), std::string::npos) << input.out;
   Result unknown = run("plugins no_such_type");
   EXPECT_NE(unknown.status, 0);
   EXPECT_NE(unknown.err.find("unknown node type 'no_such_type'"), std::string::npos);

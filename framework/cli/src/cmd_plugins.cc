@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "fusegraph/pipeline.hpp"
 #include "fusegraph/registry.hpp"
 
 namespace fusegraph::cli {
@@ -44,6 +45,7 @@ void add_plugins_command(CLI::App& app, int& status) {
   cmd->add_option("--plugin-path", *paths, "extra plugin folders, searched first");
   cmd->callback([=, &status] {
     Registry registry;
+    Pipeline::add_builtin_types(registry);  // `input`, the host's source (fusegraph/pipeline.hpp)
     registry.scan(Registry::search_path(*paths));
     for (const auto& f : registry.failures()) std::fprintf(stderr, "warning: %s\n", f.c_str());
     if (!type->empty()) {

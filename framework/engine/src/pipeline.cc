@@ -78,6 +78,10 @@ Pipeline Pipeline::from_yaml(const std::string& yaml, const std::string& name,
   return from_config(parse_yaml(yaml, name), name, base_dir, options);
 }
 
+void Pipeline::add_builtin_types(Registry& registry) {
+  registry.add_static(detail::input_manifest(), "libfusegraph");
+}
+
 Pipeline Pipeline::from_config(ConfigPtr root, const std::string& name, const std::string& base_dir,
                                const GraphOptions& options) {
   auto p = std::make_unique<Impl>();
@@ -88,7 +92,7 @@ Pipeline Pipeline::from_config(ConfigPtr root, const std::string& name, const st
     o.scan_plugins = true;  // the own registry knows nothing else
   }
   // Before the scan: a type found first wins, so a plugin cannot replace `input`.
-  o.registry->add_static(detail::input_manifest(), "libfusegraph");
+  add_builtin_types(*o.registry);
   p->graph.emplace(Graph::from_config(std::move(root), base_dir, o));
   Graph::Impl& g = *p->graph->impl_;
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {

@@ -1,6 +1,7 @@
 // fusegraph.plugins(): every node type with its ports and parameters, as `fusegraph plugins TYPE`
 // shows them.
 #include "binding.hpp"
+#include "fusegraph/pipeline.hpp"
 #include "fusegraph/registry.hpp"
 
 namespace fusegraph::python {
@@ -32,6 +33,7 @@ py::list plugins(const std::vector<std::string>& plugin_path) {
   {
     py::gil_scoped_release release;
     Registry registry;
+    Pipeline::add_builtin_types(registry);  // as `fusegraph plugins` lists them
     registry.scan(Registry::search_path(plugin_path));
     failures = registry.failures();
     for (const auto* info : registry.types()) {

@@ -175,6 +175,9 @@ class FUSEGRAPH_API Pipeline {
   /// From a parsed config (overrides in `options` are applied to it); `name` labels errors.
   static Pipeline from_config(ConfigPtr root, const std::string& name, const std::string& base_dir,
                               const GraphOptions& options = {});
+  /// Adds the node types a Pipeline adds to its registry before the plugin scan (`input`), so
+  /// that a listing of the registry (`fusegraph plugins`) shows them with the plugins.
+  static void add_builtin_types(Registry& registry);
 
   Pipeline(Pipeline&&) noexcept;
   Pipeline& operator=(Pipeline&&) noexcept;
