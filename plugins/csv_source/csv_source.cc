@@ -21,78 +21,21 @@ std::string join(const std::vector<std::string>& names) {
 void CsvSource::configure(const Params& p, Ports& ports) {
   path_ = p.path("path", "CSV or .csv.gz file with a header row; - for standard input");
   path_where_ = p.where("path");
-  time_column_ = p.text("time", "t", "name of the time column");
-  time_where_ = p.where(p.has("time") ? "time" : "");
-  rate_ = p.optional_number("rate", "sample rate of a file without a time column (replaces 'time')",
-                            Check::positive(), "Hz");
-  if (rate_ && p.has("time")) p.fail("rate", "give either 'time' (a column) or 'rate', not both");
-  time_scale_ = p.number("time_scale", 1.0, "seconds per unit of the time column (0.001 for ms)",
-                         Check::positive(), "s");
+  TableSourceParams t = parse_table_source(
+      p, name(), "sample rate of a file without a time column (replaces 'time')");
   delimiter_ = p.text("delimiter", ",", "cell separator", {",", ";", "\t", "|"})[0];
   skip_bad_rows_ = p.boolean("skip_bad_rows", false,
                              "skip and count malformed rows instead of stopping the run");
-  max_skipped_share_ = p.number(
-      "max_skipped_share", 0.01,
-      "the run fails when a larger share of the data rows is skipped (time not increasing, "
-      "missing or infinite; malformed rows with skip_bad_rows); 1: never",
-      Check::range(0.0, 1.0));
-  start_time_ =
-      p.optional_number("start", "first time delivered (earlier rows are skipped)", {}, "s");
-  stop_time_ = p.optional_number("stop", "the run ends after this time", {}, "s");
-  if (start_time_ && stop_time_ && *stop_time_ < *start_time_) {
-    p.fail("stop", "must not be before 'start'");
-  }
-
-  const Params out = p.child("outputs", "one output port per entry: {type, columns, scale}");
-  std::vector<std::string> names = out.keys();
-  if (out.describing()) names = {"<port>"};
-  if (names.empty()) {
-    p.fail("outputs",
-           "at least one output is needed, e.g. {accel: {type: vector3, columns: "
-           "[ax, ay, az]}}");
-  }
+  if (p.describing()) return;
+  time_column_ = std::move(t.time_column);
+  time_where_ = t.time_where;
+  rate_ = t.rate;
+  time_scale_ = t.time_scale;
+  max_skipped_share_ = t.max_skipped_share;
+  start_time_ = t.start;
+  stop_time_ = t.stop;
   outputs_.clear();
-  for (const std::string& name : names) {
-    const Params o = out.child(name, "an output port");
-    auto output = std::make_unique<Output>();
-    output->name = name;
-    const std::string type_name =
-        o.required_text("type", "port type (scalar, vector3, euler, quaternion, imu, vector<n>)");
-    output->columns = o.texts("columns", {}, "column names, one per component of the type");
-    // `scale` is one number (scale: 2) or a list (scale: [1, 1, -1]).
-    const char* scale_doc = "factor on the cells: one number, or one per column";
-    std::vector<double> scale;
-    try {
-      scale = o.numbers("scale", {1.0}, scale_doc);
-    } catch (const ConfigError&) {
-      scale = {o.number("scale", 1.0, scale_doc)};
-    }
-    if (o.describing()) break;
-    output->type = types::by_name(type_name);
-    if (output->type.dim <= 0 || output->type.is_any()) {
-      o.fail("type", "unknown port type '" + type_name + "'");
-    }
-    const int dim = output->type.dim;
-    if (static_cast<int>(output->columns.size()) != dim) {
-      o.fail("columns", "type '" + output->type.name + "' has " + std::to_string(dim) +
-                            " components but " + std::to_string(output->columns.size()) +
-                            " columns are given");
-    }
-    // A type without component names (vector<n>) is labelled with its columns, so that a
-    // consumer can check what it is given (imu_model against its calibration's channel names)
-    // and a csv_sink downstream writes the same names.
-    if (output->type.components.empty() && dim > 1) output->type.components = output->columns;
-    if (scale.size() != 1 && static_cast<int>(scale.size()) != dim) {
-      o.fail("scale", (dim == 1 ? std::string("expected 1 number")
-                                : "expected 1 or " + std::to_string(dim) + " numbers") +
-                          ", got " + std::to_string(scale.size()));
-    }
-    output->scale = scale.size() == 1 ? Eigen::VectorXd::Constant(dim, scale[0])
-                                      : Eigen::Map<const Eigen::VectorXd>(scale.data(), dim).eval();
-    output->columns_where = o.where("columns");
-    output->columns_key = "nodes." + this->name() + ".params.outputs." + name + ".columns";
-    outputs_.push_back(std::move(output));
-  }
+  for (TableColumns& c : t.outputs) outputs_.push_back(std::make_unique<Output>(std::move(c)));
   for (auto& o : outputs_) {
     ports.output(o->name, o->type, o->port, "columns " + join(o->columns));
   }

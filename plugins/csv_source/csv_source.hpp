@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "fusegraph/io/csv.hpp"
+#include "fusegraph/io/table_source.hpp"
 #include "fusegraph/node.hpp"
 
 namespace fusegraph::csv {
@@ -62,13 +63,8 @@ class CsvSource final : public Source {
   double progress() const override;
 
  private:
-  struct Output {
-    std::string name;
-    PortType type;
-    std::vector<std::string> columns;
-    Eigen::VectorXd scale;
-    Location columns_where;
-    std::string columns_key;
+  struct Output : TableColumns {
+    explicit Output(TableColumns&& c) : TableColumns(std::move(c)) {}
     OutputPort<Eigen::Dynamic> port;
     int first_slot = 0;  // index of its first column in the reader's selection
     std::int64_t invalid = 0;

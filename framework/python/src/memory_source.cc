@@ -1,4 +1,5 @@
-// memory_source: csv_source's semantics (plugins/csv_source/csv_source.cc) over a Table in memory.
+// memory_source: csv_source's semantics (plugins/csv_source/csv_source.cc) over a Table in memory,
+// with its parameters (fusegraph/io/table_source.hpp).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -6,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "fusegraph/io/table_source.hpp"
 #include "memory_nodes.hpp"
 
 namespace fusegraph::python {
@@ -33,13 +35,8 @@ class MemorySource final : public Source {
   }
 
  private:
-  struct Output {
-    std::string name;
-    PortType type;
-    std::vector<std::string> columns;
-    Eigen::VectorXd scale;
-    Location columns_where;
-    std::string columns_key;
+  struct Output : TableColumns {
+    explicit Output(TableColumns&& c) : TableColumns(std::move(c)) {}
     OutputPort<Eigen::Dynamic> port;
     std::vector<const std::vector<double>*> data;  // one column per component
     std::int64_t invalid = 0;
@@ -71,63 +68,19 @@ class MemorySource final : public Source {
 void MemorySource::configure(const Params& p, Ports& ports) {
   const std::string token = p.text("table", "", "the in-memory table (set by the binding)");
   p.text("path", "", "the file csv_source would read (not read: the data is in memory)");
-  time_column_ = p.text("time", "t", "name of the time column");
-  time_where_ = p.where(p.has("time") ? "time" : "");
-  rate_ = p.optional_number("rate", "sample rate of data without a time column (replaces 'time')",
-                            Check::positive(), "Hz");
-  if (rate_ && p.has("time")) p.fail("rate", "give either 'time' (a column) or 'rate', not both");
-  time_scale_ = p.number("time_scale", 1.0, "seconds per unit of the time column (0.001 for ms)",
-                         Check::positive(), "s");
+  TableSourceParams t =
+      parse_table_source(p, name(), "sample rate of data without a time column (replaces 'time')");
   p.text("delimiter", ",", "cell separator (not used in memory)", {",", ";", "\t", "|"});
   p.boolean("skip_bad_rows", false, "not used in memory: there are no malformed rows");
-  max_skipped_share_ =
-      p.number("max_skipped_share", 0.01,
-               "the run fails when a larger share of the rows is skipped", Check::range(0.0, 1.0));
-  start_time_ = p.optional_number("start", "first time delivered", {}, "s");
-  stop_time_ = p.optional_number("stop", "the run ends after this time", {}, "s");
-  if (start_time_ && stop_time_ && *stop_time_ < *start_time_) {
-    p.fail("stop", "must not be before 'start'");
-  }
-  const Params out = p.child("outputs", "one output port per entry: {type, columns, scale}");
-  std::vector<std::string> names = out.keys();
-  if (out.describing()) names = {"<port>"};
-  if (names.empty()) p.fail("outputs", "at least one output is needed");
+  time_column_ = std::move(t.time_column);
+  time_where_ = t.time_where;
+  rate_ = t.rate;
+  time_scale_ = t.time_scale;
+  max_skipped_share_ = t.max_skipped_share;
+  start_time_ = t.start;
+  stop_time_ = t.stop;
   outputs_.clear();
-  for (const std::string& name : names) {
-    const Params o = out.child(name, "an output port");
-    auto output = std::make_unique<Output>();
-    output->name = name;
-    const std::string type_name = o.required_text("type", "port type");
-    output->columns = o.texts("columns", {}, "column names, one per component of the type");
-    const char* scale_doc = "factor on the cells: one number, or one per column";
-    std::vector<double> scale;
-    try {
-      scale = o.numbers("scale", {1.0}, scale_doc);
-    } catch (const ConfigError&) {
-      scale = {o.number("scale", 1.0, scale_doc)};
-    }
-    if (o.describing()) break;
-    output->type = types::by_name(type_name);
-    if (output->type.dim <= 0 || output->type.is_any()) {
-      o.fail("type", "unknown port type '" + type_name + "'");
-    }
-    const int dim = output->type.dim;
-    if (static_cast<int>(output->columns.size()) != dim) {
-      o.fail("columns", "type '" + output->type.name + "' has " + std::to_string(dim) +
-                            " components but " + std::to_string(output->columns.size()) +
-                            " columns are given");
-    }
-    if (output->type.components.empty() && dim > 1) output->type.components = output->columns;
-    if (scale.size() != 1 && static_cast<int>(scale.size()) != dim) {
-      o.fail("scale", "expected 1 or " + std::to_string(dim) + " numbers, got " +
-                          std::to_string(scale.size()));
-    }
-    output->scale = scale.size() == 1 ? Eigen::VectorXd::Constant(dim, scale[0])
-                                      : Eigen::Map<const Eigen::VectorXd>(scale.data(), dim).eval();
-    output->columns_where = o.where("columns");
-    output->columns_key = "nodes." + this->name() + ".params.outputs." + name + ".columns";
-    outputs_.push_back(std::move(output));
-  }
+  for (TableColumns& c : t.outputs) outputs_.push_back(std::make_unique<Output>(std::move(c)));
   if (p.describing()) return;
   table_ = MemoryStore::instance().table(token);
   if (!table_) p.fail("table", "no in-memory table '" + token + "'");
