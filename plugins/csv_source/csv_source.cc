@@ -53,10 +53,10 @@ bool CsvSource::next_row(Row& row) {
   row.malformed = reader_->skipped_rows();
   if (!more) return false;
   row.cells = reader_->values();
-  row.index = reader_->rows() + reader_->skipped_rows() - 1;  // bad rows included
-  row.place = reader_->line();
   return true;
 }
+
+std::int64_t CsvSource::place() const { return reader_->line(); }
 
 std::string CsvSource::malformed_reason() const {
   return reader_ ? reader_->first_skip_reason() : std::string();

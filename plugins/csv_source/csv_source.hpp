@@ -37,6 +37,7 @@
 // Memory does not grow with the file length: rows are streamed through a fixed buffer.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +56,7 @@ class CsvSource final : public TableSource {
  private:
   void rewind(const std::vector<TableColumnRef>& columns) override;
   bool next_row(Row& row) override;
+  std::int64_t place() const override;
   std::string malformed_reason() const override;
 
   // Parameters.

@@ -125,6 +125,7 @@ void TableSource::reset() {
   pending_row_.assign(columns_.size(), 0.0);
   deliver_row_.assign(columns_.size(), 0.0);
   row_ = {};
+  rows_read_ = 0;
   have_last_ = clock_ = primed_ = pending_ = false;
   delivered_ = non_increasing_ = missing_time_ = infinite_time_ = before_start_ = superseded_ = 0;
   malformed_ = dropped_ = 0;
@@ -146,15 +147,17 @@ bool TableSource::read_row() {
       check_skipped_share();
       return false;
     }
-    const double t = rate_ ? static_cast<double>(row_.index) / *rate_ : row_.cells[0] * time_scale_;
+    ++rows_read_;
+    const double t = rate_ ? static_cast<double>(rows_read_ + malformed_ - 1) / *rate_
+                           : row_.cells[0] * time_scale_;
     if (!std::isfinite(t)) {  // an empty or NaN cell is missing; ±inf is a stamp, but absurd
       std::int64_t& count = std::isnan(t) ? missing_time_ : infinite_time_;
       std::int64_t& first = std::isnan(t) ? first_missing_time_ : first_infinite_time_;
-      if (count++ == 0) first = row_.place;
+      if (count++ == 0) first = place();
       continue;
     }
     if (have_last_ && !(t > last_time_)) {
-      if (non_increasing_++ == 0) first_non_increasing_ = row_.place;
+      if (non_increasing_++ == 0) first_non_increasing_ = place();
       continue;
     }
     last_time_ = t;
@@ -175,10 +178,10 @@ void TableSource::check_skipped_share() const {
   const std::int64_t rows = skipped_rows + delivered_ + before_start_ + superseded_;
   if (skipped_rows == 0 || static_cast<double>(skipped_rows) <= max_skipped_share_ * rows) return;
   std::string first;
-  const auto add = [&](std::int64_t count, std::int64_t place, const char* what) {
+  const auto add = [&](std::int64_t count, std::int64_t at, const char* what) {
     if (count == 0) return;
     first += (first.empty() ? "" : "; ") + std::to_string(count) + " " + what + ", the first at " +
-             text_.place + " " + std::to_string(place);
+             text_.place + " " + std::to_string(at);
   };
   add(non_increasing_, first_non_increasing_, "with a time that does not increase");
   add(missing_time_, first_missing_time_, "with the time missing");
@@ -259,8 +262,8 @@ void TableSource::report(Report& r) const {
   }
   if (malformed_ > 0) r.count("malformed rows skipped", malformed_, malformed_reason());
   if (non_increasing_ > 0) r.count("rows skipped: time not increasing", non_increasing_);
-  const auto first_at = [&](std::int64_t place) {
-    return "first at " + text_.place + " " + std::to_string(place);
+  const auto first_at = [&](std::int64_t at) {
+    return "first at " + text_.place + " " + std::to_string(at);
   };
   if (missing_time_ > 0) {
     r.count("rows skipped: time missing", missing_time_, first_at(first_missing_time_));

@@ -2,6 +2,7 @@
 // the table for TableSource (fusegraph/io/table_source.hpp), which does the rest.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ class MemorySource final : public TableSource {
  private:
   void rewind(const std::vector<TableColumnRef>& columns) override;
   bool next_row(Row& row) override;
+  std::int64_t place() const override;
 
   std::shared_ptr<const Table> table_;
   std::vector<const std::vector<double>*> columns_;  // what Row::cells holds, in its order
@@ -60,10 +62,11 @@ bool MemorySource::next_row(Row& row) {
   if (next_ >= table_->rows()) return false;
   for (std::size_t i = 0; i < columns_.size(); ++i) cells_[i] = (*columns_[i])[next_];
   row.cells = cells_;
-  row.index = row.place = static_cast<std::int64_t>(next_);
   ++next_;
   return true;
 }
+
+std::int64_t MemorySource::place() const { return static_cast<std::int64_t>(next_) - 1; }
 
 }  // namespace
 

@@ -88,11 +88,12 @@ struct TableSourceText {
 ///                       is a ConfigError: throw missing_column().
 ///   next_row(row)       the next data row, false after the last. row.cells[i] is the cell of
 ///                       columns[i], NaN where the table has none (never 0) and valid until the
-///                       next call; row.index is its 0-based position among the data rows,
-///                       malformed ones included (with `rate` its time is index / rate);
-///                       row.place numbers it in messages ("line 12"). row.malformed counts the
-///                       rows the table skipped as malformed so far (0 after rewind; update it on
-///                       every call, also the one that returns false).
+///                       next call. row.malformed counts the rows the table skipped as malformed
+///                       so far (0 after rewind; update it on every call, also the one that
+///                       returns false); they count as rows: with `rate`, a row's time is its
+///                       position among the data rows, malformed ones included.
+///   place()             the number messages give the row next_row() gave last: its line in a
+///                       file ("line 12"), its index ("row 10"); asked only for a skipped row.
 ///   malformed_reason()  why the first malformed row was bad (only when there were some).
 ///   progress()          (Source) as for any source.
 ///
@@ -116,8 +117,6 @@ class FUSEGRAPH_IO_API TableSource : public Source {
  protected:
   struct Row {
     std::span<const double> cells;
-    std::int64_t index = 0;
-    std::int64_t place = 0;
     std::int64_t malformed = 0;
   };
 
@@ -129,6 +128,7 @@ class FUSEGRAPH_IO_API TableSource : public Source {
 
   virtual void rewind(const std::vector<TableColumnRef>& columns) = 0;
   virtual bool next_row(Row& row) = 0;
+  virtual std::int64_t place() const = 0;
   virtual std::string malformed_reason() const { return {}; }
 
  private:
@@ -159,6 +159,7 @@ class FUSEGRAPH_IO_API TableSource : public Source {
 
   // Run state.
   Row row_;
+  std::int64_t rows_read_ = 0;  // next_row() calls that gave a row
   double row_time_ = 0.0;
   double last_time_ = 0.0;
   bool have_last_ = false;
@@ -168,7 +169,7 @@ class FUSEGRAPH_IO_API TableSource : public Source {
   std::vector<double> pending_row_, deliver_row_;
   double pending_time_ = 0.0;
 
-  // Counters (report); the first of each kind skipped by its Row::place.
+  // Counters (report); the first of each kind skipped by its place().
   std::int64_t delivered_ = 0;
   std::int64_t non_increasing_ = 0, first_non_increasing_ = 0;
   std::int64_t missing_time_ = 0, first_missing_time_ = 0;    // NaN or empty stamp
