@@ -80,8 +80,8 @@ struct TableSourceText {
 /// class that only configures its own parameters and gives the rows of its table.
 ///
 /// What a derived class provides:
-///   configure()         its parameters and parse_table_source(), then configure_table(), which
-///                       declares the outputs (nothing when p.describing()).
+///   configure()         its parameters and parse_table_source(), then (unless p.describing())
+///                       configure_table(), which declares the outputs.
 ///   rewind(columns)     (on every reset) be before the first data row again, reading `columns`:
 ///                       the time column first unless `rate` is given, then each output's
 ///                       columns in order; a column may be listed twice. A column the table lacks
