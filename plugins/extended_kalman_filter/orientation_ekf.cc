@@ -12,47 +12,27 @@ OrientationEkf::OrientationEkf(const OrientationEkfSettings& s) : s_(s) {
 }
 
 void OrientationEkf::reset() {
-  initialised_ = false;
+  tilt_ = {};
   updated_ = false;
-  reacquire_ = false;
   pitch_clamps_ = 0;
   refused_ = 0;
-  reacquisitions_ = 0;
-}
-
-void OrientationEkf::initialise(const Eigen::Vector3d& accel, double yaw,
-                                const Eigen::Vector3d& bias,
-                                const Eigen::Matrix3d& bias_covariance) {
-  // Roll and pitch from the tilt (ALGORITHM §1.3, §5.5 initialisation).
-  reset_from_tilt(filter_, accel, yaw, bias, bias_covariance, s_.initial_angle_std,
-                  s_.initial_yaw_std);
 }
 
 bool OrientationEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok,
                           double dt, double median_dt, bool long_gap) {
   updated_ = false;
-  if (!initialised_) {
-    if (!accel_ok) return false;
-    initialise(accel, 0.0, s_.initial_bias,
-               Eigen::Matrix3d::Identity() * s_.initial_bias_std * s_.initial_bias_std);
-    initialised_ = true;
-    return true;
-  }
-  if (long_gap) {  // seconds without samples: nothing to integrate; re-acquire the tilt
-    reacquire_ = true;
+  if (long_gap && tilt_.initialised()) {
+    // Seconds without samples: nothing to integrate, the bias walked for dt; re-acquire the tilt.
     Filter::StateMatrix p = filter_.covariance();
     p.bottomRightCorner<3, 3>().diagonal().array() +=
         dt * s_.bias_random_walk * s_.bias_random_walk;
     filter_.reset(filter_.state(), p);
+    tilt_.lose_tilt();
   }
-  if (reacquire_) {
-    if (!accel_ok) return true;  // hold until an accelerometer sample
-    const Filter::StateVector& x = filter_.state();
-    initialise(accel, x[2], x.tail<3>(), filter_.covariance().bottomRightCorner<3, 3>());
-    reacquire_ = false;
-    ++reacquisitions_;
-    return true;
-  }
+  const TiltAcquisition::Phase phase =
+      tilt_.acquire(filter_, accel, accel_ok, s_.initial_bias, s_.initial_bias_std,
+                    s_.initial_angle_std, s_.initial_yaw_std);
+  if (phase != TiltAcquisition::Phase::kTracking) return phase != TiltAcquisition::Phase::kWaiting;
   if (!(dt > 0.0 && median_dt > 0.0)) return true;  // no time elapsed (first stamp)
   // Propagation with the gyro over dt (x⁻ = f(x, ω), P⁻ = F_x P F_xᵀ + F_u U F_uᵀ + Q'), the
   // per-sample noise as a density (see the header): U = σ_ω² T̄/dt, Q' = (dt T̄ σ_fl², dt σ_b²).
@@ -83,7 +63,7 @@ bool OrientationEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& ac
 }
 
 void OrientationEkf::inflate_tilt(double variance) {
-  if (initialised_) inflate_tilt_variance(filter_, variance);
+  if (tilt_.initialised()) inflate_tilt_variance(filter_, variance);
 }
 
 }  // namespace fusegraph::ekf

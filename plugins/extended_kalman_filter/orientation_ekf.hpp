@@ -26,6 +26,7 @@
 
 #include "fusegraph/math/extended_kalman_filter.hpp"
 #include "fusegraph/math/rotation.hpp"
+#include "tilt_steps.hpp"
 
 namespace fusegraph::ekf {
 
@@ -97,7 +98,7 @@ class OrientationEkf {
   /// The bias block is left alone. No-op before the initialisation or for variance ≤ 0.
   void inflate_tilt(double variance);
 
-  bool initialised() const { return initialised_; }
+  bool initialised() const { return tilt_.initialised(); }
   Eigen::Vector3d euler() const { return filter_.state().head<3>(); }
   Eigen::Vector3d bias() const { return filter_.state().tail<3>(); }
   Eigen::Quaterniond quaternion() const {
@@ -108,15 +109,14 @@ class OrientationEkf {
   bool updated() const { return updated_; }
   std::int64_t pitch_clamps() const { return pitch_clamps_; }
   std::int64_t refused() const { return refused_; }
-  std::int64_t reacquisitions() const { return reacquisitions_; }
+  std::int64_t reacquisitions() const { return tilt_.reacquisitions(); }
 
  private:
-  void initialise(const Eigen::Vector3d& accel, double yaw, const Eigen::Vector3d& bias,
-                  const Eigen::Matrix3d& bias_covariance);
   OrientationEkfSettings s_;
   Filter filter_;
-  bool initialised_ = false, updated_ = false, reacquire_ = false;
-  std::int64_t pitch_clamps_ = 0, refused_ = 0, reacquisitions_ = 0;
+  TiltAcquisition tilt_;
+  bool updated_ = false;
+  std::int64_t pitch_clamps_ = 0, refused_ = 0;
 };
 
 }  // namespace fusegraph::ekf

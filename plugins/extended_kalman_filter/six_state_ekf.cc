@@ -9,41 +9,22 @@ namespace fusegraph::ekf {
 SixStateEkf::SixStateEkf(const SixStateEkfSettings& s) : s_(s) { reset(); }
 
 void SixStateEkf::reset() {
-  initialised_ = false;
-  reacquire_ = false;
+  tilt_ = {};
   phi_dt_ = 0.0;
   mask_ = 0;
   pitch_clamps_ = 0;
   refused_ = 0;
-  reacquisitions_ = 0;
-}
-
-void SixStateEkf::initialise(const Eigen::Vector3d& accel, double yaw, const Eigen::Vector3d& eta,
-                             const Eigen::Matrix3d& eta_covariance) {
-  reset_from_tilt(filter_, accel, yaw, eta, eta_covariance, s_.initial_angle_std,
-                  s_.initial_yaw_std);
 }
 
 bool SixStateEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, bool accel_ok,
                        const Eigen::Vector2d& tilt_rate, bool tilt_rate_ok, bool gamma_theta,
                        bool gamma_d, double dt, double median_dt, bool long_gap) {
   mask_ = 0;
-  if (!initialised_) {
-    if (!accel_ok) return false;
-    initialise(accel, 0.0, Eigen::Vector3d::Zero(),
-               Eigen::Matrix3d::Identity() * s_.initial_eta_std * s_.initial_eta_std);
-    initialised_ = true;
-    return true;
-  }
-  if (long_gap) reacquire_ = true;  // seconds without samples: nothing to integrate
-  if (reacquire_) {
-    if (!accel_ok) return true;
-    const Filter::StateVector& x = filter_.state();
-    initialise(accel, x[2], x.tail<3>(), filter_.covariance().bottomRightCorner<3, 3>());
-    reacquire_ = false;
-    ++reacquisitions_;
-    return true;
-  }
+  if (long_gap) tilt_.lose_tilt();  // seconds without samples: nothing to integrate
+  const TiltAcquisition::Phase phase =
+      tilt_.acquire(filter_, accel, accel_ok, Eigen::Vector3d::Zero(), s_.initial_eta_std,
+                    s_.initial_angle_std, s_.initial_yaw_std);
+  if (phase != TiltAcquisition::Phase::kTracking) return phase != TiltAcquisition::Phase::kWaiting;
   if (!(dt > 0.0 && median_dt > 0.0)) return true;  // no time elapsed (first stamp)
   // φ_j = exp(−dt/τ_j), ALGORITHM §6.2 (recommended φ_j), exact for any dt; kept while dt stays
   // within 1e-9 of the dt it was computed for (the stamps of a regular log differ in their last
@@ -96,7 +77,7 @@ bool SixStateEkf::step(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel
 }
 
 void SixStateEkf::inflate_tilt(double variance) {
-  if (initialised_) inflate_tilt_variance(filter_, variance);
+  if (tilt_.initialised()) inflate_tilt_variance(filter_, variance);
 }
 
 }  // namespace fusegraph::ekf

@@ -28,6 +28,7 @@
 
 #include "fusegraph/math/extended_kalman_filter.hpp"
 #include "fusegraph/math/rotation.hpp"
+#include "tilt_steps.hpp"
 
 namespace fusegraph::ekf {
 
@@ -102,7 +103,7 @@ class SixStateEkf {
   /// Adds `variance` (rad²) to the θ1, θ2 variances (as OrientationEkf::inflate_tilt; η kept).
   void inflate_tilt(double variance);
 
-  bool initialised() const { return initialised_; }
+  bool initialised() const { return tilt_.initialised(); }
   Eigen::Vector3d euler() const { return filter_.state().head<3>(); }
   Eigen::Vector3d eta() const { return filter_.state().tail<3>(); }
   Eigen::Quaterniond quaternion() const {
@@ -112,19 +113,17 @@ class SixStateEkf {
   RowMask last_mask() const { return mask_; }
   std::int64_t pitch_clamps() const { return pitch_clamps_; }
   std::int64_t refused() const { return refused_; }
-  std::int64_t reacquisitions() const { return reacquisitions_; }
+  std::int64_t reacquisitions() const { return tilt_.reacquisitions(); }
 
  private:
-  void initialise(const Eigen::Vector3d& accel, double yaw, const Eigen::Vector3d& eta,
-                  const Eigen::Matrix3d& eta_covariance);
   SixStateEkfSettings s_;
   Filter filter_;
   double phi_dt_ = 0.0;                            // the dt that a_, phi_ are for
   Eigen::Vector3d a_ = Eigen::Vector3d::Zero();    // a_j = −φ_j
   Eigen::Vector3d phi_ = Eigen::Vector3d::Zero();  // φ_j = exp(−T/τ_j)
-  bool initialised_ = false, reacquire_ = false;
+  TiltAcquisition tilt_;
   RowMask mask_ = 0;
-  std::int64_t pitch_clamps_ = 0, refused_ = 0, reacquisitions_ = 0;
+  std::int64_t pitch_clamps_ = 0, refused_ = 0;
 };
 
 }  // namespace fusegraph::ekf

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 
 #include "fusegraph/math/rotation.hpp"
 
@@ -51,5 +52,57 @@ void inflate_tilt_variance(Filter& filter, double variance) {
   p(1, 1) += variance;
   filter.reset(filter.state(), p);
 }
+
+/// Roll and pitch acquisition, which both models share (ALGORITHM §5.5 initialisation): the
+/// filter starts at the tilt of the first usable accelerometer sample, with states 4–6 at their
+/// start values; after a long gap (seconds without samples, nothing to integrate) roll and pitch
+/// are taken again from the next usable sample, yaw and states 4–6 kept with their covariance.
+/// A sample that (re-)acquires is consumed: no propagation, no update.
+class TiltAcquisition {
+ public:
+  /// What a step does with its sample.
+  enum class Phase {
+    kWaiting,   // never initialised and no usable accelerometer sample: no estimate yet
+    kHolding,   // a re-acquire is due and no usable accelerometer sample: the estimate is held
+    kAcquired,  // roll and pitch were (re-)initialised from this sample
+    kTracking,  // the filter runs: propagate and update as usual
+  };
+
+  bool initialised() const { return initialised_; }
+  std::int64_t reacquisitions() const { return reacquisitions_; }
+  /// A long gap: the tilt is re-acquired from the next usable sample (no-op before the start).
+  void lose_tilt() {
+    if (initialised_) pending_ = true;
+  }
+
+  /// The phase of this sample; initialises `filter` (roll, pitch σ = angle_std, yaw σ = yaw_std)
+  /// when it acquires. `start_tail`, `start_tail_std`: states 4–6 at the start and their σ.
+  template <typename Filter>
+  Phase acquire(Filter& filter, const Eigen::Vector3d& accel, bool accel_ok,
+                const Eigen::Vector3d& start_tail, double start_tail_std, double angle_std,
+                double yaw_std) {
+    if (initialised_ && !pending_) return Phase::kTracking;
+    if (!accel_ok) return initialised_ ? Phase::kHolding : Phase::kWaiting;
+    if (initialised_) {
+      // Copies: reset_from_tilt overwrites the state and covariance they come from.
+      const Eigen::Vector3d tail = filter.state().template tail<3>();
+      const Eigen::Matrix3d tail_covariance =
+          filter.covariance().template bottomRightCorner<3, 3>();
+      reset_from_tilt(filter, accel, filter.state()[2], tail, tail_covariance, angle_std, yaw_std);
+      pending_ = false;
+      ++reacquisitions_;
+    } else {
+      reset_from_tilt(filter, accel, 0.0, start_tail,
+                      Eigen::Matrix3d::Identity() * start_tail_std * start_tail_std, angle_std,
+                      yaw_std);
+      initialised_ = true;
+    }
+    return Phase::kAcquired;
+  }
+
+ private:
+  bool initialised_ = false, pending_ = false;
+  std::int64_t reacquisitions_ = 0;
+};
 
 }  // namespace fusegraph::ekf
