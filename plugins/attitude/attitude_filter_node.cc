@@ -11,12 +11,7 @@ namespace fusegraph::attitude {
 
 void AttitudeFilterNode::configure(const Params& p, Ports& ports) {
   params_ = read_attitude_params(p);
-  ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s (its stamps are the clock)");
-  ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
-  ports.optional_input("qri", types::kFlag, qri_in_,
-                       "quasi-static evidence (gravity_monitor.qri): re-acquire the tilt here");
-  ports.output("quaternion", types::kQuaternion, quaternion_out_, "orientation sensor→ENU");
-  ports.output("euler", types::kEuler, euler_out_, "ZYX roll, pitch, yaw, rad");
+  ports_.declare(ports);
   ports.output("gyro_bias", types::kVector3, bias_out_, "estimated gyro bias, rad/s");
   ports.output("tilt_covariance", types::covariance(2), tilt_cov_out_,
                "covariance of the world-frame tilt error, rad²");
@@ -41,9 +36,9 @@ void AttitudeFilterNode::step(const Tick& tick) {
   // Rows the clock source dropped (a clock set back, say) took their time and rotation with
   // them, though the next stamp follows regularly: counted as skipped here, as this node's own.
   skipped_run_ += tick.dropped;
-  const double t = gyro_in_.valid() ? gyro_in_.stamp() : tick.time;
-  const Eigen::Vector3d gyro = gyro_in_.value();
-  if (!gyro_in_.valid() || !gyro.allFinite()) {
+  const double t = ports_.gyro.valid() ? ports_.gyro.stamp() : tick.time;
+  const Eigen::Vector3d gyro = ports_.gyro.value();
+  if (!ports_.gyro.valid() || !gyro.allFinite()) {
     ++missing_gyro_;
     publish(t, false);
     return;
@@ -55,8 +50,8 @@ void AttitudeFilterNode::step(const Tick& tick) {
   }
   Eigen::Vector3d accel;
   const Eigen::Vector3d* accel_ptr = nullptr;
-  if (accel_in_.valid() && accel_in_.value().allFinite()) {
-    accel = accel_in_.value();
+  if (ports_.accel.valid() && ports_.accel.value().allFinite()) {
+    accel = ports_.accel.value();
     accel_ptr = &accel;
   } else {
     ++missing_accel_;
@@ -68,7 +63,7 @@ void AttitudeFilterNode::step(const Tick& tick) {
     dt = std::max(dt, 2.0 * params_.max_gap);
   }
   skipped_run_ = 0;
-  const SampleUse use = filter_.update(gyro, accel_ptr, dt, qri_in_.on(), clock_.median_dt());
+  const SampleUse use = filter_.update(gyro, accel_ptr, dt, ports_.qri.on(), clock_.median_dt());
   pending_dt_ = use == SampleUse::kRejected && filter_.initialized() ? dt : 0.0;
   switch (use) {
     case SampleUse::kUpdated:
@@ -90,17 +85,17 @@ void AttitudeFilterNode::step(const Tick& tick) {
 void AttitudeFilterNode::publish(double t, bool updated) {
   if (!filter_.initialized()) {
     for (OutputPortBase* o :
-         {static_cast<OutputPortBase*>(&quaternion_out_), static_cast<OutputPortBase*>(&euler_out_),
-          static_cast<OutputPortBase*>(&bias_out_), static_cast<OutputPortBase*>(&tilt_cov_out_),
-          static_cast<OutputPortBase*>(&rest_out_)}) {
+         {static_cast<OutputPortBase*>(&ports_.quaternion),
+          static_cast<OutputPortBase*>(&ports_.euler), static_cast<OutputPortBase*>(&bias_out_),
+          static_cast<OutputPortBase*>(&tilt_cov_out_), static_cast<OutputPortBase*>(&rest_out_)}) {
       o->invalidate(t);
     }
     innovation_.invalidate(t);
     return;
   }
   const Eigen::Quaterniond q = filter_.orientation_at_stamp();
-  if (quaternion_out_.connected()) quaternion_out_.set(rotation::to_wxyz(q), t);
-  if (euler_out_.connected()) euler_out_.set(rotation::quaternion_to_euler(q), t);
+  if (ports_.quaternion.connected()) ports_.quaternion.set(rotation::to_wxyz(q), t);
+  if (ports_.euler.connected()) ports_.euler.set(rotation::quaternion_to_euler(q), t);
   if (bias_out_.connected()) bias_out_.set(filter_.gyro_bias(), t);
   if (tilt_cov_out_.connected()) {
     // Invalid until the first acquisition ends: P is zero then, which is no certainty (the

@@ -23,6 +23,7 @@
 #include <cstdint>
 
 #include "attitude_filter.hpp"
+#include "attitude_params.hpp"
 #include "fusegraph/innovation_outputs.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
@@ -46,10 +47,8 @@ class AttitudeFilterNode final : public Node {
   std::int64_t skipped_run_ = 0;  // rows skipped for their stamps since the last accepted one
   std::int64_t samples_ = 0, updated_ = 0, propagated_ = 0, rejected_ = 0, missing_gyro_ = 0,
                missing_accel_ = 0, rest_samples_ = 0;
-  InputPort<3> gyro_in_, accel_in_;
-  InputPort<1> qri_in_;
-  OutputPort<4> quaternion_out_;
-  OutputPort<3> euler_out_, bias_out_;
+  AttitudePorts ports_;
+  OutputPort<3> bias_out_;
   OutputPort<4> tilt_cov_out_;
   OutputPort<1> rest_out_;
   InnovationOutputs<2> innovation_;

@@ -143,4 +143,13 @@ AttitudeFilterParams read_attitude_params(const Params& p) {
   return c;
 }
 
+void AttitudePorts::declare(Ports& ports) {
+  ports.input("gyro", types::kVector3, gyro, "body rate, rad/s (its stamps are the clock)");
+  ports.input("accel", types::kVector3, accel, "specific force, m/s²");
+  ports.optional_input("qri", types::kFlag, qri,
+                       "quasi-static evidence (gravity_monitor.qri): re-acquire the tilt here");
+  ports.output("quaternion", types::kQuaternion, quaternion, "orientation sensor→ENU");
+  ports.output("euler", types::kEuler, euler, "ZYX roll, pitch, yaw, rad");
+}
+
 }  // namespace fusegraph::attitude

@@ -11,12 +11,7 @@ namespace fusegraph::attitude {
 
 void AttitudeSmootherNode::configure(const Params& p, Ports& ports) {
   params_ = read_attitude_params(p);
-  ports.input("gyro", types::kVector3, gyro_in_, "body rate, rad/s (its stamps are the clock)");
-  ports.input("accel", types::kVector3, accel_in_, "specific force, m/s²");
-  ports.optional_input("qri", types::kFlag, qri_in_,
-                       "quasi-static evidence (gravity_monitor.qri): re-acquire the tilt here");
-  ports.output("quaternion", types::kQuaternion, quaternion_out_, "orientation sensor→ENU");
-  ports.output("euler", types::kEuler, euler_out_, "ZYX roll, pitch, yaw, rad");
+  ports_.declare(ports);
   ports.output("gyro_bias", types::kVector3, bias_out_, "smoothed gyro bias, rad/s");
   ports.output("gravity", types::kVector3, gravity_out_,
                "zero-phase low-passed specific force in the gyro frame, m/s²");
@@ -46,24 +41,24 @@ void AttitudeSmootherNode::step(const Tick& tick) {
 
 void AttitudeSmootherNode::buffer(const Tick& tick) {
   // No output in the buffering pass (nothing downstream steps in it).
-  const Eigen::Vector3d gyro = gyro_in_.value();
+  const Eigen::Vector3d gyro = ports_.gyro.value();
   std::int32_t index = -1;
   lost_run_ += tick.dropped;  // rows the clock source dropped took their time with them
-  if (!gyro_in_.valid() || !gyro.allFinite()) {
+  if (!ports_.gyro.valid() || !gyro.allFinite()) {
     ++missing_gyro_;
   } else if ((gyro.cwiseAbs().array() > params_.gyro_max).any()) {
     ++rejected_;
-  } else if (SampleClock::accepted(clock_.tick(gyro_in_.stamp()))) {
+  } else if (SampleClock::accepted(clock_.tick(ports_.gyro.stamp()))) {
     AttitudeSmoother::Sample s;
-    s.t = gyro_in_.stamp();
+    s.t = ports_.gyro.stamp();
     s.gyro = gyro;
-    s.has_accel = accel_in_.valid() && accel_in_.value().allFinite();
+    s.has_accel = ports_.accel.valid() && ports_.accel.value().allFinite();
     if (s.has_accel) {
-      s.accel = accel_in_.value();
+      s.accel = ports_.accel.value();
     } else {
       ++missing_accel_;
     }
-    s.quasi_static = qri_in_.on();
+    s.quasi_static = ports_.qri.on();
     // A run of lost rows longer than max_gap_s is a long gap, as for attitude_filter.
     s.gap_before = static_cast<double>(lost_run_) * clock_.median_dt() > params_.max_gap;
     lost_run_ = 0;
@@ -76,15 +71,15 @@ void AttitudeSmootherNode::buffer(const Tick& tick) {
 }
 
 void AttitudeSmootherNode::emit(const Tick& tick) {
-  const double t = gyro_in_.valid() ? gyro_in_.stamp() : tick.time;
+  const double t = ports_.gyro.valid() ? ports_.gyro.stamp() : tick.time;
   if (tick.index >= static_cast<std::int64_t>(row_sample_.size())) {
     throw std::runtime_error(name() + ": the second pass delivered more samples than the first");
   }
   // A skipped row holds the estimate of the last buffered sample before it.
   std::int32_t k = row_sample_[static_cast<std::size_t>(tick.index)];
-  if (k >= 0 && smoother_.sample(static_cast<std::size_t>(k)).t != gyro_in_.stamp()) {
+  if (k >= 0 && smoother_.sample(static_cast<std::size_t>(k)).t != ports_.gyro.stamp()) {
     throw std::runtime_error(name() + ": the input changed between the two passes (stamp " +
-                             std::to_string(gyro_in_.stamp()) + ")");
+                             std::to_string(ports_.gyro.stamp()) + ")");
   }
   if (k < 0) {
     for (std::int64_t i = tick.index; i >= 0 && k < 0; --i) {
@@ -92,15 +87,15 @@ void AttitudeSmootherNode::emit(const Tick& tick) {
     }
   }
   if (k < 0 || !smoother_.estimate(static_cast<std::size_t>(k)).valid) {
-    quaternion_out_.invalidate(t);
-    euler_out_.invalidate(t);
+    ports_.quaternion.invalidate(t);
+    ports_.euler.invalidate(t);
     bias_out_.invalidate(t);
     gravity_out_.invalidate(t);
     return;
   }
   const AttitudeSmoother::Estimate& e = smoother_.estimate(static_cast<std::size_t>(k));
-  if (quaternion_out_.connected()) quaternion_out_.set(rotation::to_wxyz(e.orientation), t);
-  if (euler_out_.connected()) euler_out_.set(rotation::quaternion_to_euler(e.orientation), t);
+  if (ports_.quaternion.connected()) ports_.quaternion.set(rotation::to_wxyz(e.orientation), t);
+  if (ports_.euler.connected()) ports_.euler.set(rotation::quaternion_to_euler(e.orientation), t);
   if (bias_out_.connected()) bias_out_.set(e.gyro_bias, t);
   if (gravity_out_.connected()) gravity_out_.set(e.lowpassed, t);
 }

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "attitude_params.hpp"
 #include "attitude_smoother.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph/node.hpp"
@@ -48,10 +49,8 @@ class AttitudeSmootherNode final : public Node {
   std::vector<std::int32_t> row_sample_;  // step index → buffered sample (−1: skipped)
   std::int64_t missing_gyro_ = 0, missing_accel_ = 0, rejected_ = 0;
   std::int64_t lost_run_ = 0;  // rows lost since the last buffered sample (stamps, Tick::dropped)
-  InputPort<3> gyro_in_, accel_in_;
-  InputPort<1> qri_in_;
-  OutputPort<4> quaternion_out_;
-  OutputPort<3> euler_out_, bias_out_, gravity_out_;
+  AttitudePorts ports_;
+  OutputPort<3> bias_out_, gravity_out_;
 };
 
 }  // namespace fusegraph::attitude
