@@ -9,7 +9,6 @@
 // final path: readers see either the old file or the complete new one. A stream (stdout, a FIFO,
 // a device: output_target.hpp) is written directly and only closed at commit().
 #include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -19,15 +18,14 @@
 #include <charconv>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <thread>
 
 #include "fusegraph/io/csv.hpp"
-#include "open_inputs.hpp"
 #include "output_target.hpp"
 
 namespace fusegraph {
@@ -263,70 +261,7 @@ struct CsvWriter::Impl {
   ~Impl() {
     if (!committed) discard();
   }
-
-  void open_temporary();  // below, with the clean-up of stale temporaries
 };
-
-namespace {
-
-// "<path>.tmp.<pid>[.<k>]" files whose process no longer exists were left by a killed run: they
-// are deleted (issue 13 item 9). A live process's temporary is never touched.
-void remove_stale_temporaries(const std::string& path) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
-  const std::string prefix = target.filename().string() + ".tmp.";
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (!name.starts_with(prefix)) continue;
-    const std::string rest = name.substr(prefix.size());
-    long pid = 0;
-    const auto [end, err] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
-    if (err != std::errc() || pid <= 0 || (end != rest.data() + rest.size() && *end != '.')) {
-      continue;
-    }
-    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      std::filesystem::remove(entry.path(), ec);
-    }
-  }
-}
-
-/// Creates "<file>.tmp.<pid>" beside the file that commit() replaces (or "<file>.tmp.<pid>.<k>" if
-/// another writer in this process has that name), after the checks that the file may be replaced.
-}  // namespace
-
-void CsvWriter::Impl::open_temporary() {
-  Impl& w = *this;
-  const std::string& file = w.final_path;
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw CsvError(w.path, 0, "", "cannot write: is a folder");
-  }
-  if (io::OpenInputs::instance().contains(io::OpenInputs::identify(file))) {
-    throw CsvError(w.path, 0, "",
-                   "cannot write: this file is being read as an input (the output would replace "
-                   "it); choose another output path");
-  }
-  const std::filesystem::path parent = std::filesystem::path(file).parent_path();
-  if (!parent.empty()) {
-    std::filesystem::create_directories(parent, ec);
-    if (ec) {
-      throw CsvError(w.path, 0, "",
-                     "cannot create folder " + parent.string() + ": " + ec.message());
-    }
-  }
-  remove_stale_temporaries(file);
-  const std::string base = file + ".tmp." + std::to_string(::getpid());
-  for (int k = 0; w.fd < 0; ++k) {
-    w.tmp_path = k == 0 ? base : base + "." + std::to_string(k);
-    w.fd = ::open(w.tmp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (w.fd < 0 && (errno != EEXIST || k > 1000)) {
-      const int err = errno;
-      w.tmp_path.clear();
-      w.fail("cannot create the temporary file", err);
-    }
-  }
-}
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header,
                      const CsvWriteOptions& options)
@@ -345,7 +280,9 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
     w.fd = target.fd;
   } else {
     w.final_path = std::move(target.path);
-    w.open_temporary();
+    const io::Temporary t = io::create_temporary_beside(w.final_path, w.path);
+    w.fd = t.fd;
+    w.tmp_path = t.path;
   }
   if (path.ends_with(".gz")) {
     const int level = options.gzip_level < 1 || options.gzip_level > 9 ? 6 : options.gzip_level;

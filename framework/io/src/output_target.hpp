@@ -25,4 +25,16 @@ struct OutputTarget {
 /// is too long (a loop), a stream cannot be opened, or the target is a folder.
 OutputTarget resolve_output_target(const std::string& path);
 
+/// A temporary file open for writing, which commit renames over the file it stands beside.
+struct Temporary {
+  int fd = -1;       // open write-only, close-on-exec; the caller owns it
+  std::string path;  // "<file>.tmp.<pid>", or "<file>.tmp.<pid>.<k>" if that name is taken
+};
+
+/// Creates the temporary beside `file` (a kReplace target), after the checks that `file` may be
+/// replaced: not a folder, not one of the run's open inputs; creates `file`'s folder if needed.
+/// Temporaries left by processes that no longer exist are deleted first. Throws CsvError naming
+/// `name` (the path as the user gave it).
+Temporary create_temporary_beside(const std::string& file, const std::string& name);
+
 }  // namespace fusegraph::io
