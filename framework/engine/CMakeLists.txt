@@ -22,6 +22,7 @@ add_library(engine SHARED
   src/plugin_search.cc
   src/graph.cc
   src/graph_builder.cc
+  src/config_overrides.cc
   src/input_node.cc
   src/pipeline.cc
 )
