@@ -4,6 +4,7 @@ project(fusegraph VERSION 0.1.0 LANGUAGES CXX)
 option(FUSEGRAPH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FUSEGRAPH_BUILD_INTEGRATION_TESTS "Build the integration and statistical tests (the CLI, the install, the claims; Monte Carlo and many-seed checks); OFF leaves the unit tests" ON)
 option(FUSEGRAPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FUSEGRAPH_BUILD_CLI "Build the fusegraph executable and the tools' subcommands; OFF leaves the libraries, the plugins and the unit tests (CI's sanitizer build: no unit test runs the executable)" ON)
 option(FUSEGRAPH_BUILD_CALIBRATION "Build the Ceres calibration library and subcommand" ON)
 option(FUSEGRAPH_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FUSEGRAPH_FUZZ "Also build the libFuzzer harnesses of tests/fuzz (clang; implies FUSEGRAPH_SANITIZE)" OFF)
@@ -56,9 +57,18 @@ if(FUSEGRAPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(NOT FUSEGRAPH_BUILD_CLI AND FUSEGRAPH_BUILD_TESTS AND FUSEGRAPH_BUILD_INTEGRATION_TESTS)
+  message(FATAL_ERROR "FUSEGRAPH_BUILD_INTEGRATION_TESTS runs the fusegraph executable: it needs "
+    "FUSEGRAPH_BUILD_CLI=ON (or set FUSEGRAPH_BUILD_INTEGRATION_TESTS=OFF)")
+endif()
+
 set(FUSEGRAPH_IN_TREE ON)
 include(cmake/FusegraphPlugin.cmake)
 include(cmake/FusegraphPython.cmake)  # option FUSEGRAPH_BUILD_PYTHON (framework/python)
+if(FUSEGRAPH_BUILD_PYTHON AND NOT FUSEGRAPH_BUILD_CLI)
+  message(FATAL_ERROR "the Python package's tests run the fusegraph executable: "
+    "FUSEGRAPH_BUILD_PYTHON needs FUSEGRAPH_BUILD_CLI=ON (or set FUSEGRAPH_BUILD_PYTHON=OFF)")
+endif()
 
 add_subdirectory(framework)  # engine, math, io, simulate, evaluate, cli (framework/README.md)
 if(FUSEGRAPH_BUILD_CALIBRATION)
@@ -73,7 +83,10 @@ endif()
 # the CLI and every plugin module, without the tests and benchmarks.
 add_custom_target(app)
 get_property(_fusegraph_plugins GLOBAL PROPERTY FUSEGRAPH_PLUGIN_MODULES)
-add_dependencies(app fusegraph fusegraph_docs ${_fusegraph_plugins})
+add_dependencies(app ${_fusegraph_plugins})
+if(FUSEGRAPH_BUILD_CLI)
+  add_dependencies(app fusegraph fusegraph_docs)
+endif()
 
 if(FUSEGRAPH_BUILD_TESTS OR FUSEGRAPH_BUILD_BENCH)
   add_subdirectory(tests/support)  # fusegraph_test_support: scaffolding of tests and bench

@@ -21,8 +21,10 @@ target_link_libraries(calibration PUBLIC engine io math PRIVATE Ceres::ceres Thr
 target_compile_options(calibration PRIVATE ${FUSEGRAPH_WARNINGS})
 
 
-# `fusegraph calibrate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
-# library, linked into the executable by framework/cli.
-add_library(calibrate_cli OBJECT cli_calibrate.cc)
-target_link_libraries(calibrate_cli PUBLIC calibration cli_api PRIVATE Threads::Threads)
-target_compile_options(calibrate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
+if(FUSEGRAPH_BUILD_CLI)
+  # `fusegraph calibrate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
+  # library, linked into the executable by framework/cli.
+  add_library(calibrate_cli OBJECT cli_calibrate.cc)
+  target_link_libraries(calibrate_cli PUBLIC calibration cli_api PRIVATE Threads::Threads)
+  target_compile_options(calibrate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
+endif()

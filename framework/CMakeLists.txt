@@ -4,4 +4,6 @@ add_subdirectory(math)      # header-only: fusegraph::math, fusegraph::math_auto
 add_subdirectory(io)        # libfusegraph_io: fusegraph::io
 add_subdirectory(simulate)  # tool library and `fusegraph simulate`
 add_subdirectory(evaluate)  # tool library and `fusegraph evaluate`, `fusegraph compare`
-add_subdirectory(cli)       # the subcommand API and the one `fusegraph` executable
+if(FUSEGRAPH_BUILD_CLI)
+  add_subdirectory(cli)  # the subcommand API and the one `fusegraph` executable
+endif()

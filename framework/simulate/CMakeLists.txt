@@ -14,8 +14,10 @@ target_include_directories(simulate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(simulate PUBLIC engine io math)
 target_compile_options(simulate PRIVATE ${FUSEGRAPH_WARNINGS})
 
-# `fusegraph simulate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
-# library, linked into the executable by framework/cli.
-add_library(simulate_cli OBJECT cli_simulate.cc)
-target_link_libraries(simulate_cli PUBLIC simulate cli_api)
-target_compile_options(simulate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
+if(FUSEGRAPH_BUILD_CLI)
+  # `fusegraph simulate`: registers itself with the CLI (fusegraph/cli/subcommand.hpp); an OBJECT
+  # library, linked into the executable by framework/cli.
+  add_library(simulate_cli OBJECT cli_simulate.cc)
+  target_link_libraries(simulate_cli PUBLIC simulate cli_api)
+  target_compile_options(simulate_cli PRIVATE ${FUSEGRAPH_WARNINGS})
+endif()
