@@ -89,6 +89,28 @@ def test_in_memory_missing_cells_and_stamps_as_the_csv_reader(tmp_path):
     assert len(frames["out"]) == len(data) - 2
 
 
+def test_too_many_skipped_rows_name_each_kind_and_its_first_row_as_the_csv_reader(tmp_path):
+    data = walk()
+    data.loc[70:79, "t"] = data.loc[69, "t"]  # 10 stamps that do not increase
+    data.loc[200, "t"] = np.nan               # 1 missing: 11 of 400 rows, over the 1 % allowed
+    with pytest.raises(RuntimeError) as e:
+        fusegraph.run(CONFIG, data=data)
+    message = str(e.value)
+    assert message.startswith("imu: 11 rows skipped (")
+    assert "of 400 data rows, above max_skipped_share 1 %" in message
+    assert "10 with a time that does not increase, the first at row 70" in message
+    assert "1 with the time missing, the first at row 200" in message
+    # The same rows as a file: the CSV reader names lines (the header is line 1, row k line k+2).
+    recording = tmp_path / "rec.csv"
+    recording.write_text(data.to_csv(index=False, float_format="%.17g", na_rep=""))
+    run = cli("run", CONFIG, "--set", f"imu.path={recording}", "--set",
+              f"out.path={tmp_path / 'est.csv'}", check=False)
+    assert run.returncode == 1
+    assert "11 rows skipped (" in run.stderr
+    assert "10 with a time that does not increase, the first at line 72" in run.stderr
+    assert "1 with the time missing, the first at line 202" in run.stderr
+
+
 def test_bad_data_raises_clear_errors():
     data = walk()
     with pytest.raises(fusegraph.ConfigError) as e:
