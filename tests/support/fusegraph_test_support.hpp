@@ -3,6 +3,7 @@
 //    test nodes) and no plugin-folder scan;
 //  - a fresh temporary folder per test or benchmark, removed afterwards;
 //  - the count a node reported under a line of its run report;
+//  - YAML text: placeholders replaced, a csv_source `imu` with vector3 outputs `gyro` and `accel`;
 //  - the YAML of the seed's hybrid pipeline (ALGORITHM §5: gravity_monitor → adaptive_window →
 //    hybrid_filter), fed by a source node named `imu` with vector3 outputs `gyro` and `accel`.
 // Benchmarks of whole graphs: fusegraph_bench_support.hpp.
@@ -10,7 +11,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fusegraph/graph.hpp"
@@ -32,6 +35,16 @@ Graph build_graph(const std::string& yaml, const std::string& base_dir = ".",
 /// The count `node` reported under `line` in a run summary, or −1 if there is no such line.
 std::int64_t report_count(const RunSummary& summary, const std::string& node,
                           const std::string& line);
+
+/// `s` with every `what` replaced by `with` (a YAML template's LOG, OUT placeholders).
+std::string replace_all(std::string s, const std::string& what, const std::string& with);
+
+/// YAML lines of a csv_source node `imu` reading `path` (a placeholder such as LOG, or a file)
+/// with vector3 outputs `gyro` (columns gx, gy, gz) and `accel` (ax, ay, az).
+std::string imu_csv_source_yaml(const std::string& path = "LOG");
+
+/// The items of a YAML `connections:` block, "  - <edge>\n" per edge ("node.output -> node.input").
+std::string connection_lines(std::initializer_list<std::string_view> edges);
 
 /// A fresh empty folder below the system temp folder, named `<prefix>_<pid>_<n>`, removed with
 /// everything in it when the object goes (a fixture member gives one folder per test).

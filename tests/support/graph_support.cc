@@ -1,4 +1,4 @@
-// Graphs from the static registry, run-report lookup and the hybrid pipeline YAML.
+// Graphs from the static registry, run-report lookup, YAML templates and the hybrid pipeline YAML.
 #include "fusegraph/plugin.hpp"
 #include "fusegraph_test_support.hpp"
 
@@ -35,6 +35,31 @@ std::int64_t report_count(const RunSummary& summary, const std::string& node,
     }
   }
   return -1;
+}
+
+std::string replace_all(std::string s, const std::string& what, const std::string& with) {
+  for (std::size_t at = 0; (at = s.find(what, at)) != std::string::npos; at += with.size()) {
+    s.replace(at, what.size(), with);
+  }
+  return s;
+}
+
+std::string imu_csv_source_yaml(const std::string& path) {
+  return "  imu:\n"
+         "    type: csv_source\n"
+         "    params:\n"
+         "      path: " +
+         path +
+         "\n"
+         "      outputs:\n"
+         "        gyro:  {type: vector3, columns: [gx, gy, gz]}\n"
+         "        accel: {type: vector3, columns: [ax, ay, az]}\n";
+}
+
+std::string connection_lines(std::initializer_list<std::string_view> edges) {
+  std::string y;
+  for (const std::string_view edge : edges) y += "  - " + std::string(edge) + "\n";
+  return y;
 }
 
 std::string HybridPipelineYaml::nodes() const {

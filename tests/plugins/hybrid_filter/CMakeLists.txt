@@ -8,7 +8,7 @@ fusegraph_add_test(hybrid_stability_test STATISTICAL_TESTS "Stability.T1*"
   LIBRARIES hybrid_filter_objects plugin_entry)
 fusegraph_add_test(hybrid_scenario_test SOURCES hybrid_scenario_test.cc
   LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry fusegraph_test_support)
-fusegraph_add_test(hybrid_plugins_test SOURCES hybrid_plugins_test.cc
+fusegraph_add_test(hybrid_plugins_test SOURCES hybrid_plugins_test.cc hybrid_imu_model_test.cc
   LIBRARIES gravity_monitor_objects adaptive_window_objects imu_model_objects
     hybrid_filter_objects csv_source_objects csv_sink_objects plugin_entry
     fusegraph_test_support)

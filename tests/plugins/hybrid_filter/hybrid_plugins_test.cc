@@ -1,7 +1,7 @@
 // The hybrid-filter plugins through a Graph built from YAML (plugins linked statically):
 // gravity_monitor + adaptive_window + hybrid_filter reproduce the estimator classes composed by
-// hand; imu_model recovers SI values from raw seed-layout channels with a calibration file;
-// configuration errors; NaN cells; configs/hybrid.yaml and configs/standard_kf.yaml run.
+// hand (imu_model: hybrid_imu_model_test.cc); configuration errors; NaN cells; configs/hybrid.yaml
+// and configs/standard_kf.yaml run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +13,6 @@
 
 #include "fusegraph/graph.hpp"
 #include "fusegraph/io/csv.hpp"
-#include "fusegraph/io/imu_calibration.hpp"
 #include "fusegraph/math/foaw.hpp"
 #include "fusegraph/math/foaw_stamped.hpp"
 #include "fusegraph/math/rotation.hpp"
@@ -21,6 +20,7 @@
 #include "fusegraph_test_support.hpp"
 #include "gravity_monitor.hpp"
 #include "hybrid_orientation_estimator.hpp"
+#include "hybrid_plugins_fixture.hpp"
 #include "hybrid_sim.hpp"
 
 namespace fs = std::filesystem;
@@ -30,52 +30,92 @@ namespace {
 
 using test_support::static_graph_options;
 
-class HybridPlugins : public ::testing::Test {
- protected:
-  std::string path(const std::string& name) const { return tmp_.path(name); }
+// The seed's pipeline (gravity_monitor → adaptive_window → hybrid_filter) after the source, with a
+// sink (path OUT) of everything HandComposedPipeline is compared on.
+std::string seed_pipeline_yaml() {
+  test_support::HybridPipelineYaml pipeline;
+  pipeline.monitor_params = "sigma_accel: 0.0147, vector_test: false, rest_s: 0";
+  pipeline.window_params = "d: 0.0075, window_s: 0.5";
+  pipeline.hybrid_params = "sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-6";
+  return pipeline.nodes() +
+         "  out: {type: csv_sink, params: {path: OUT, inputs: [euler, quaternion, drift, qri, "
+         "gamma_d, window, nis]}}\n"
+         "connections:\n" +
+         pipeline.connections() +
+         test_support::connection_lines(
+             {"hybrid.euler -> out.euler", "hybrid.quaternion -> out.quaternion",
+              "hybrid.drift -> out.drift", "monitor.qri -> out.qri",
+              "hybrid.gamma_d -> out.gamma_d", "hybrid.window_used -> out.window",
+              "hybrid.nis -> out.nis"});
+}
 
-  // t, gx, gy, gz, ax, ay, az (one NaN accel cell every `nan_every` rows, 0 = none).
-  std::string write_log(const std::vector<test::GaitSample>& data, int nan_every = 0) const {
-    std::string p = path("log.csv");
-    std::ofstream f(p);
-    f.precision(17);
-    f << "t,gx,gy,gz,ax,ay,az\n";
-    for (std::size_t k = 0; k < data.size(); ++k) {
-      const auto& d = data[k];
-      f << d.t << ',' << d.gyro(0) << ',' << d.gyro(1) << ',' << d.gyro(2) << ',' << d.accel(0)
-        << ',';
-      if (nan_every > 0 && k % nan_every == 5)
-        f << "NaN";
-      else
-        f << d.accel(1);
-      f << ',' << d.accel(2) << '\n';
+// The same composition by hand: F1 → FOAW on the tilt → estimator with the window given, the
+// time of all three from the stamps (one clock: every node sees the same stamps here).
+class HandComposedPipeline {
+ public:
+  HandComposedPipeline() : f1_(monitor_config()), est_(estimator_config()) {
+    fo_.band = Eigen::Vector2d::Constant(0.0075);
+  }
+
+  // One sample through the three; F1's QRI in *qri.
+  const hybrid::HybridOutput& step(const test::GaitSample& d, bool* qri) {
+    clock_.tick(d.t);
+    const auto& m = f1_.step(d.accel, &d.gyro, clock_.dt(), clock_.median_dt());
+    const Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(d.accel);
+    if (!m.qri) {
+      ring_.clear();
+      stamps_.clear();
+    } else {
+      ring_.push(tilt);  // roll stays far from ±π here: no unwrapping needed
+      stamps_.push(d.t, uniform_spacing(clock_.dt(), clock_.median_dt()));
     }
-    return p;
+    fo_.max_window = clock_.samples_for(0.5);  // N = 100 at 200 Hz
+    fo_.period = clock_.median_dt();
+    const auto w = foaw_estimate(ring_, stamps_, fo_);
+    hybrid::HybridInput in;
+    in.stamp = d.t;
+    in.gyro = d.gyro;
+    in.accel = d.accel;
+    in.qri = m.qri;
+    in.gamma_f = m.gamma_f;
+    in.window_given = true;
+    in.window = w.window;
+    in.rate = w.slope;
+    in.gamma_aew = w.window >= clock_.samples_for(0.125) && w.slope.cwiseAbs().maxCoeff() <= 1.0;
+    *qri = m.qri;
+    return est_.step(in);
   }
-  std::vector<std::vector<double>> read(const std::string& p, std::vector<std::string>* header) {
-    CsvReadOptions opt;
-    opt.allow_empty = true;
-    CsvReader r(p, opt);
-    *header = r.header();
-    std::vector<std::vector<double>> rows;
-    while (r.next()) rows.emplace_back(r.values().begin(), r.values().end());
-    return rows;
+
+ private:
+  static hybrid::GravityMonitorConfig monitor_config() {
+    hybrid::GravityMonitorConfig mc = hybrid::GravityMonitorConfig::seed();
+    mc.debounce_s = 0.05;
+    mc.gyro_gate = 1.5;
+    return mc;
   }
-  test_support::TempDir tmp_{"fusegraph_hybrid"};
+  static hybrid::HybridConfig estimator_config() {
+    hybrid::HybridConfig hc;
+    hc.drift.q_d = 1e-6;
+    return hc;
+  }
+
+  hybrid::GravityMonitor f1_;
+  SampleClock clock_{0.5};
+  FoawOptions<2> fo_;
+  FoawRing<2> ring_{501};
+  StampRing stamps_{501};
+  hybrid::HybridOrientationEstimator est_;
 };
 
-const char* kSource = R"(  imu:
-    type: csv_source
-    params:
-      path: LOG
-      outputs:
-        gyro:  {type: vector3, columns: [gx, gy, gz]}
-        accel: {type: vector3, columns: [ax, ay, az]}
-)";
-
-std::string with_log(std::string yaml, const std::string& log) {
-  for (std::size_t at; (at = yaml.find("LOG")) != std::string::npos;) yaml.replace(at, 3, log);
-  return yaml;
+// A row of the seed pipeline's sink against the hand composition's output at sample k.
+void expect_row_matches(const std::vector<double>& row, const hybrid::HybridOutput& o, bool qri,
+                        std::size_t k) {
+  for (int i = 0; i < 3; ++i) ASSERT_NEAR(row[1 + i], o.euler(i), 1e-12) << "k=" << k;
+  for (int i = 0; i < 4; ++i) ASSERT_NEAR(row[4 + i], o.quaternion(i), 1e-12);
+  ASSERT_NEAR(row[8], o.drift(0), 1e-12);
+  ASSERT_EQ(row[10], qri ? 1.0 : 0.0);
+  ASSERT_EQ(row[11], o.gamma_d ? 1.0 : 0.0);
+  ASSERT_EQ(row[12], o.window);
 }
 
 TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
@@ -83,80 +123,20 @@ TEST_F(HybridPlugins, PipelineReproducesTheEstimatorClasses) {
   s.duration = 20.0;
   const auto data = test::generate_gait(s);
   const std::string log = write_log(data), out = path("out.csv");
-  test_support::HybridPipelineYaml pipeline;
-  pipeline.monitor_params = "sigma_accel: 0.0147, vector_test: false, rest_s: 0";
-  pipeline.window_params = "d: 0.0075, window_s: 0.5";
-  pipeline.hybrid_params = "sigma_accel: 0.0147, sigma_gyro: 0.00175, q_d: 1.0e-6";
-  const char* out_node =
-      "  out: {type: csv_sink, params: {path: OUT, inputs: [euler, quaternion, drift, qri, "
-      "gamma_d, window, nis]}}\n";
-  const char* out_connections = R"(  - hybrid.euler -> out.euler
-  - hybrid.quaternion -> out.quaternion
-  - hybrid.drift -> out.drift
-  - monitor.qri -> out.qri
-  - hybrid.gamma_d -> out.gamma_d
-  - hybrid.window_used -> out.window
-  - hybrid.nis -> out.nis
-)";
-  const std::string yaml = std::string("nodes:\n") + kSource + pipeline.nodes() + out_node +
-                           "connections:\n" + pipeline.connections() + out_connections;
-  std::string text = with_log(yaml, log);
-  text.replace(text.find("OUT"), 3, out);
-  Graph g = Graph::from_yaml(text, "pipeline.yaml", tmp_.root().string(), static_graph_options());
-  const RunSummary summary = g.run();
+  const RunSummary summary = run_graph(log, seed_pipeline_yaml(), out, "pipeline.yaml");
   ASSERT_EQ(summary.samples, static_cast<std::int64_t>(data.size()));
   std::vector<std::string> header;
   const auto rows = read(out, &header);
   ASSERT_EQ(rows.size(), data.size());
   ASSERT_EQ(header[1], "euler.roll");
 
-  // The same composition by hand: F1 → FOAW on the tilt → estimator with the window given, the
-  // time of all three from the stamps (one clock: every node sees the same stamps here).
-  hybrid::GravityMonitorConfig mc = hybrid::GravityMonitorConfig::seed();
-  mc.debounce_s = 0.05;
-  mc.gyro_gate = 1.5;
-  hybrid::GravityMonitor f1(mc);
-  SampleClock clock(0.5);
-  FoawOptions<2> fo;
-  fo.band = Eigen::Vector2d::Constant(0.0075);
-  FoawRing<2> ring(501);
-  StampRing stamps(501);
-  hybrid::HybridConfig hc;
-  hc.drift.q_d = 1e-6;
-  hybrid::HybridOrientationEstimator est(hc);
+  HandComposedPipeline by_hand;
   double sq = 0.0;
   int updates = 0, count = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
-    clock.tick(data[k].t);
-    const auto& m = f1.step(data[k].accel, &data[k].gyro, clock.dt(), clock.median_dt());
-    Eigen::Vector2d tilt = rotation::tilt_from_specific_force<double>(data[k].accel);
-    if (!m.qri) {
-      ring.clear();
-      stamps.clear();
-    } else {
-      ring.push(tilt);  // roll stays far from ±π here: no unwrapping needed
-      stamps.push(data[k].t, uniform_spacing(clock.dt(), clock.median_dt()));
-    }
-    fo.max_window = clock.samples_for(0.5);  // N = 100 at 200 Hz
-    fo.period = clock.median_dt();
-    const auto w = foaw_estimate(ring, stamps, fo);
-    hybrid::HybridInput in;
-    in.stamp = data[k].t;
-    in.gyro = data[k].gyro;
-    in.accel = data[k].accel;
-    in.qri = m.qri;
-    in.gamma_f = m.gamma_f;
-    in.window_given = true;
-    in.window = w.window;
-    in.rate = w.slope;
-    in.gamma_aew = w.window >= clock.samples_for(0.125) && w.slope.cwiseAbs().maxCoeff() <= 1.0;
-    const auto& o = est.step(in);
-    for (int i = 0; i < 3; ++i) ASSERT_NEAR(rows[k][1 + i], o.euler(i), 1e-12) << "k=" << k;
-    for (int i = 0; i < 4; ++i) ASSERT_NEAR(rows[k][4 + i], o.quaternion(i), 1e-12);
-    ASSERT_NEAR(rows[k][8], o.drift(0), 1e-12);
-    ASSERT_EQ(rows[k][10], m.qri ? 1.0 : 0.0);
-    ASSERT_EQ(rows[k][11], o.gamma_d ? 1.0 : 0.0);
-    ASSERT_EQ(rows[k][12], o.window);
+    bool qri = false;
+    const auto& o = by_hand.step(data[k], &qri);
+    ASSERT_NO_FATAL_FAILURE(expect_row_matches(rows[k], o, qri, k));
     updates += o.gamma_d;
     if (data[k].t > 5.0) {
       const Eigen::Quaterniond q(o.quaternion(0), o.quaternion(1), o.quaternion(2),
@@ -175,20 +155,15 @@ TEST_F(HybridPlugins, StandardModeAndNanCellsCounted) {
   s.duration = 5.0;
   const auto data = test::generate_gait(s);
   const std::string log = write_log(data, 50), out = path("std.csv");
-  std::string text = with_log(
-      std::string("nodes:\n") + kSource + R"(  kf: {type: hybrid_filter, params: {mode: standard}}
-  out: {type: csv_sink, params: {path: OUT, inputs: [euler, gamma_theta, nis]}}
-connections:
-  - imu.gyro -> kf.gyro
-  - imu.accel -> kf.accel
-  - kf.euler -> out.euler
-  - kf.gamma_theta -> out.gamma_theta
-  - kf.nis -> out.nis
-)",
-      log);
-  text.replace(text.find("OUT"), 3, out);
-  Graph g = Graph::from_yaml(text, "standard.yaml", tmp_.root().string(), static_graph_options());
-  const RunSummary summary = g.run();
+  const RunSummary summary =
+      run_graph(log,
+                "  kf: {type: hybrid_filter, params: {mode: standard}}\n"
+                "  out: {type: csv_sink, params: {path: OUT, inputs: [euler, gamma_theta, nis]}}\n"
+                "connections:\n" +
+                    test_support::connection_lines(
+                        {"imu.gyro -> kf.gyro", "imu.accel -> kf.accel", "kf.euler -> out.euler",
+                         "kf.gamma_theta -> out.gamma_theta", "kf.nis -> out.nis"}),
+                out, "standard.yaml");
   EXPECT_EQ(
       test_support::report_count(summary, "kf", "accel missing, non-finite or beyond accel_max"),
       static_cast<std::int64_t>(data.size() / 50));
@@ -216,11 +191,9 @@ TEST_F(HybridPlugins, ConfigurationErrorsNameTheKey) {
   const std::string log = write_log(test::generate_gait({}), 0);
   auto build = [&](const std::string& params) {
     const std::string text =
-        with_log(std::string("nodes:\n") + kSource +
-                     "  kf: {type: hybrid_filter, params: {mode: standard, " + params +
-                     "}}\nconnections:\n  - imu.gyro -> kf.gyro\n"
-                     "  - imu.accel -> kf.accel\n",
-                 log);
+        graph_text(log, "  kf: {type: hybrid_filter, params: {mode: standard, " + params +
+                            "}}\nconnections:\n  - imu.gyro -> kf.gyro\n"
+                            "  - imu.accel -> kf.accel\n");
     return Graph::from_yaml(text, "bad.yaml", tmp_.root().string(), static_graph_options());
   };
   auto expect_error = [&](const std::string& params, const std::string& key) {
@@ -240,111 +213,6 @@ TEST_F(HybridPlugins, ConfigurationErrorsNameTheKey) {
   expect_error("propagation: rk4", "propagation");
   expect_error("sigma_acel: 0.1", "sigma_acel");
   EXPECT_NO_THROW(build("accel_covariance: [[4e-4, 1e-5, 0], [1e-5, 4e-4, 0], [0, 0, 4e-4]]"));
-}
-
-TEST_F(HybridPlugins, ImuModelRecoversSiValuesFromSeedLayoutChannels) {
-  // Seed layout (ALGORITHM §2.1): accel channels on axes [0, 0, 1, 2], gyro [0, 0, 1, 2].
-  ImuCalibration cal;
-  cal.imu = "seed";
-  cal.temperature_reference = 25.0;
-  const int axes[4] = {0, 0, 1, 2};
-  for (auto [sensor, unit] :
-       {std::pair{&cal.accelerometer, "m/s^2"}, std::pair{&cal.gyroscope, "rad/s"}}) {
-    sensor->unit = unit;
-    for (int j = 0; j < 4; ++j) {
-      ImuChannelCalibration c;
-      c.name = std::string(unit[0] == 'm' ? "a" : "w") + std::to_string(j);
-      c.axis = axes[j];
-      c.gain = 0.1 + 0.02 * j;
-      c.offset = 1.5 - 0.3 * j;
-      c.thermal = unit[0] == 'm' ? 1e-3 * (j + 1) : 0.0;
-      c.noise_std = 1e-3 * c.gain;  // 1e-3 in physical units
-      sensor->channels.push_back(c);
-    }
-  }
-  const std::string cal_path = path("imu.yaml");
-  save_imu_calibration(cal, cal_path);
-  const std::string log = path("raw.csv"), out = path("si.csv");
-  std::ofstream f(log);
-  f.precision(17);
-  f << "t,a0,a1,a2,a3,w0,w1,w2,w3,temp\n";
-  std::vector<Eigen::Vector3d> accel_truth, gyro_truth;
-  for (int k = 0; k < 200; ++k) {
-    const double temp = 15.0 + 0.1 * k;
-    const Eigen::Vector3d a(std::sin(0.1 * k), 9.0 * std::cos(0.05 * k), 2.0 - 0.01 * k);
-    const Eigen::Vector3d w(0.3 * std::cos(0.2 * k), -0.1, 0.02 * k);
-    accel_truth.push_back(a);
-    gyro_truth.push_back(w);
-    f << k * 0.005;
-    for (const auto& [sensor, x] :
-         {std::pair{&cal.accelerometer, a}, std::pair{&cal.gyroscope, w}}) {
-      for (int j = 0; j < 4; ++j) {
-        const auto& c = sensor->channels[j];
-        double v = c.gain * x(c.axis) + c.offset + c.thermal * (temp - 25.0);
-        if (sensor == &cal.accelerometer && j == 1 && k >= 150) v += 0.01;  // channel fault
-        f << ',' << v;
-      }
-    }
-    f << ',' << temp << '\n';
-  }
-  f.close();
-  const std::string text = "nodes:\n  src:\n    type: csv_source\n    params:\n      path: " + log +
-                           R"(
-      outputs:
-        raw:  {type: vector<8>, columns: [a0, a1, a2, a3, w0, w1, w2, w3]}
-        temp: {type: scalar, columns: [temp]}
-  model: {type: imu_model, params: {calibration: )" +
-                           cal_path + R"(, axis_map: [[0, 1, 0], [1, 0, 0], [0, 0, -1]]}}
-  out: {type: csv_sink, params: {path: )" +
-                           out + R"(, inputs: [accel, gyro, accel_disagreement, gyro_disagreement]}}
-connections:
-  - src.raw -> model.raw
-  - src.temp -> model.temperature
-  - model.accel -> out.accel
-  - model.gyro -> out.gyro
-  - model.accel_disagreement -> out.accel_disagreement
-  - model.gyro_disagreement -> out.gyro_disagreement
-)";
-  Graph g = Graph::from_yaml(text, "imu.yaml", tmp_.root().string(), static_graph_options());
-  g.run();
-  std::vector<std::string> header;
-  const auto rows = read(out, &header);
-  ASSERT_EQ(rows.size(), 200u);
-  Eigen::Matrix3d map;
-  map << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  for (int k = 0; k < 200; ++k) {
-    const Eigen::Vector3d a = map * accel_truth[k], w = map * gyro_truth[k];
-    // With the fault, axis 0 is the (equal-weight) mean of a good and a +0.1 m/s² channel.
-    const double fault = k >= 150 ? 0.5 * 0.01 / cal.accelerometer.channels[1].gain : 0.0;
-    const Eigen::Vector3d a_expected = a + map * Eigen::Vector3d(fault, 0, 0);
-    for (int i = 0; i < 3; ++i) {
-      ASSERT_NEAR(rows[k][1 + i], a_expected(i), 1e-9) << "k=" << k;
-      ASSERT_NEAR(rows[k][4 + i], w(i), 1e-9);
-    }
-    ASSERT_EQ(rows[k][7], k >= 150 ? 1.0 : 0.0) << "4σ disagreement flag, k=" << k;
-    ASSERT_EQ(rows[k][8], 0.0);
-  }
-
-  // Issue 14 item 6: the columns given must be the calibration's channels, in its order.
-  const auto run_with = [&](const std::string& columns, const std::string& extra) -> std::string {
-    std::string edited = text;
-    edited.replace(edited.find("[a0, a1, a2, a3, w0, w1, w2, w3]"), 32, columns);
-    edited.replace(edited.find("axis_map:"), 9, extra + "axis_map:");
-    try {
-      Graph h = Graph::from_yaml(edited, "imu.yaml", tmp_.root().string(), static_graph_options());
-      h.run();
-    } catch (const ConfigError& e) {
-      return e.what();
-    }
-    return "";
-  };
-  const std::string swapped = run_with("[a1, a0, a2, a3, w0, w1, w2, w3]", "");
-  EXPECT_NE(swapped.find("nodes.model.params.calibration"), std::string::npos) << swapped;
-  EXPECT_NE(swapped.find("are [a0, a1, a2, a3, w0, w1, w2, w3]"), std::string::npos) << swapped;
-  EXPECT_NE(swapped.find("the same names in another order"), std::string::npos) << swapped;
-  const std::string other = run_with("[a0, a1, a2, a3, w0, w1, w2, temp]", "");
-  EXPECT_NE(other.find("check_channel_names: false"), std::string::npos) << other;
-  EXPECT_EQ(run_with("[a1, a0, a2, a3, w0, w1, w2, w3]", "check_channel_names: false, "), "");
 }
 
 TEST_F(HybridPlugins, ShippedConfigsRun) {

@@ -272,22 +272,18 @@ class NodeTime : public ::testing::Test {
     }
     return p;
   }
+  // Runs the graph of the csv_source `imu` reading `log` followed by `nodes_and_connections`
+  // (YAML whose sink writes to OUT, replaced by `out`).
+  RunSummary run_graph(const std::string& nodes_and_connections, const std::string& log,
+                       const std::string& out) const {
+    Graph g =
+        test_support::build_graph("nodes:\n" + test_support::imu_csv_source_yaml(log) +
+                                      test_support::replace_all(nodes_and_connections, "OUT", out),
+                                  tmp_.root().string());
+    return g.run();
+  }
   test_support::TempDir tmp_{"fusegraph_time"};
 };
-
-const char* kSource = R"(  imu:
-    type: csv_source
-    params:
-      path: LOG
-      outputs:
-        gyro:  {type: vector3, columns: [gx, gy, gz]}
-        accel: {type: vector3, columns: [ax, ay, az]}
-)";
-
-std::string replace_all(std::string s, const std::string& what, const std::string& with) {
-  for (std::size_t at; (at = s.find(what)) != std::string::npos;) s.replace(at, what.size(), with);
-  return s;
-}
 
 TEST_F(NodeTime, AdaptiveWindowFitsTheTrueStampsAndSizesNFromTheMedian) {
   // A tilt ramp of 0.2 rad/s in roll: the window's slope is the ramp's (the fit is over the true
@@ -311,16 +307,12 @@ TEST_F(NodeTime, AdaptiveWindowFitsTheTrueStampsAndSizesNFromTheMedian) {
         accel.push_back(9.81 * rotation::gravity_direction<double>(Eigen::Vector3d(0.2 * s, 0, 0)));
       }
       const std::string log = write("ramp.csv", t, gyro, accel), out = tmp_.path("w.csv");
-      const std::string yaml = std::string("nodes:\n") + kSource +
-                               "  window: {type: adaptive_window, params: {d: 1.0e-6, window_s: "
-                               "0.5}}\n"
-                               "  out: {type: csv_sink, params: {path: OUT, inputs: [rate, "
-                               "window]}}\n"
-                               "connections:\n  - imu.accel -> window.accel\n"
-                               "  - window.rate -> out.rate\n  - window.window -> out.window\n";
-      Graph g = test_support::build_graph(replace_all(replace_all(yaml, "LOG", log), "OUT", out),
-                                          tmp_.root().string());
-      const RunSummary summary = g.run();
+      const RunSummary summary = run_graph(
+          "  window: {type: adaptive_window, params: {d: 1.0e-6, window_s: 0.5}}\n"
+          "  out: {type: csv_sink, params: {path: OUT, inputs: [rate, window]}}\n"
+          "connections:\n  - imu.accel -> window.accel\n"
+          "  - window.rate -> out.rate\n  - window.window -> out.window\n",
+          log, out);
       EXPECT_EQ(test_support::report_count(summary, "window", "long stamp gaps"), 0);
       if (kind != kRegular) {
         EXPECT_GT(test_support::report_count(summary, "window", "stamp gaps"), 0.1 * rate);
@@ -360,14 +352,12 @@ TEST_F(NodeTime, NoRateInAnyConfigTheSameLogAtTwoRatesGivesTheSameAttitude) {
         accel(t.size(), Eigen::Vector3d(0, 0, kNan));
     accel[0] = Eigen::Vector3d(0, 0, 9.81);  // sets nothing: standard mode starts level anyway
     const std::string log = write("rot.csv", t, gyro, accel), out = tmp_.path("q.csv");
-    const std::string yaml = std::string("nodes:\n") + kSource +
-                             "  kf: {type: hybrid_filter, params: {mode: standard}}\n"
-                             "  out: {type: csv_sink, params: {path: OUT, inputs: [quaternion]}}\n"
-                             "connections:\n  - imu.gyro -> kf.gyro\n  - imu.accel -> kf.accel\n"
-                             "  - kf.quaternion -> out.quaternion\n";
-    Graph g = test_support::build_graph(replace_all(replace_all(yaml, "LOG", log), "OUT", out),
-                                        tmp_.root().string());
-    g.run();
+    run_graph(
+        "  kf: {type: hybrid_filter, params: {mode: standard}}\n"
+        "  out: {type: csv_sink, params: {path: OUT, inputs: [quaternion]}}\n"
+        "connections:\n  - imu.gyro -> kf.gyro\n  - imu.accel -> kf.accel\n"
+        "  - kf.quaternion -> out.quaternion\n",
+        log, out);
     CsvReader r(out);
     Eigen::Vector4d q = Eigen::Vector4d::Zero();
     const std::vector<int> cols{r.column("quaternion.w"), r.column("quaternion.x"),
