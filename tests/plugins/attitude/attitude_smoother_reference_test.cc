@@ -216,16 +216,25 @@ std::vector<AttitudeSmoother::Sample> smoother_samples(const std::vector<ImuSamp
   return samples;
 }
 
+// The smoother and reference_smooth() over the same reference log (12 s).
+struct SmoothedReferenceLog {
+  explicit SmoothedReferenceLog(const AttitudeFilterParams& p)
+      : data(reference_log(12)), samples(smoother_samples(data)), smoother(p) {
+    for (const AttitudeSmoother::Sample& s : samples) smoother.add(s);
+    smoother.smooth();
+    ref = reference_smooth(samples, p);
+  }
+  std::vector<ImuSample> data;
+  std::vector<AttitudeSmoother::Sample> samples;
+  AttitudeSmoother smoother;
+  std::vector<ReferenceEstimate> ref;
+};
+
 class AttitudeSmootherReference : public ::testing::TestWithParam<ReferenceCase> {};
 
 TEST_P(AttitudeSmootherReference, AgreesWithTheLongWay) {
-  const AttitudeFilterParams p = GetParam().params;
-  const std::vector<ImuSample> data = reference_log(12);
-  const std::vector<AttitudeSmoother::Sample> samples = smoother_samples(data);
-  AttitudeSmoother smoother(p);
-  for (const AttitudeSmoother::Sample& s : samples) smoother.add(s);
-  smoother.smooth();
-  const std::vector<ReferenceEstimate> ref = reference_smooth(samples, p);
+  const SmoothedReferenceLog run(GetParam().params);
+  const auto& [data, samples, smoother, ref] = run;
   double worst_q = 0.0, worst_b = 0.0, worst_f = 0.0, worst_truth = 0.0;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const auto& e = smoother.estimate(k);
@@ -276,13 +285,8 @@ struct BiasErrors {
 };
 
 BiasErrors smoothed_bias_errors() {
-  const AttitudeFilterParams p;
-  const std::vector<ImuSample> data = reference_log(12);
-  const std::vector<AttitudeSmoother::Sample> samples = smoother_samples(data);
-  AttitudeSmoother smoother(p);
-  for (const AttitudeSmoother::Sample& s : samples) smoother.add(s);
-  smoother.smooth();
-  const std::vector<ReferenceEstimate> ref = reference_smooth(samples, p);
+  const SmoothedReferenceLog run{AttitudeFilterParams{}};
+  const auto& [data, samples, smoother, ref] = run;
   const Eigen::Vector3d truth(0.004, -0.006, 0.003);
   BiasErrors e;
   for (std::size_t k = 0; k < data.size(); ++k) {

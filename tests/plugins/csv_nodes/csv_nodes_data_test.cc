@@ -111,13 +111,7 @@ TEST_F(CsvNodes, BroadTrialMatchesANaiveReader) {
   }
   ASSERT_EQ(rows, 53240);  // trials.json
 
-  Graph g = build(R"(nodes:
-  src:
-    type: csv_source
-    params:
-      path: )" + path +
-                  R"(
-      outputs:
+  Graph g = build(source_head(path) + R"(      outputs:
         gyro: {type: vector3, columns: [gx, gy, gz]}
         accel: {type: vector3, columns: [ax, ay, az]}
         q: {type: quaternion, columns: [qw, qx, qy, qz]}

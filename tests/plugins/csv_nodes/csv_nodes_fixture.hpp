@@ -29,6 +29,11 @@ class CsvNodes : public ::testing::Test {
     return tmp_.write(name, content);
   }
   static std::string slurp(const std::string& p) { return test_support::read_file(p); }
+  /// "nodes:" and the first lines of a block-style csv_source `src` reading `path` (lines 1-5;
+  /// the source's further params follow at six spaces).
+  static std::string source_head(const std::string& path) {
+    return "nodes:\n  src:\n    type: csv_source\n    params:\n      path: " + path + "\n";
+  }
   /// The YAML after the source nodes: the csv_sink `out` writing out_ (with `extra_params`
   /// after its inputs) and a connection from each "node.port" of `sources` to out.port.
   std::string sink_of(std::initializer_list<std::string_view> sources,

@@ -27,13 +27,7 @@ TEST_F(CsvNodes, CopiesScaledColumnsAndLeavesInvalidOutputsEmpty) {
                        "0.02,c,0.5,NaN,9.79,\n"
                        "0.03,d,0.7,0.8,inf,26\n"
                        "0.04,e,-1e-3,2.5e2,9.78,26.25\n");
-  Graph g = build(R"(nodes:
-  src:
-    type: csv_source
-    params:
-      path: )" + in +
-                  R"(
-      outputs:
+  Graph g = build(source_head(in) + R"(      outputs:
         accel: {type: vector3, columns: [ax, ay, az]}
         temp:  {type: scalar, columns: [temp], scale: 2}
         az:    {type: scalar, columns: [az]}
@@ -70,13 +64,7 @@ TEST_F(CsvNodes, CopiesScaledColumnsAndLeavesInvalidOutputsEmpty) {
 
 TEST_F(CsvNodes, ComponentNamesComeFromTheConnectedType) {
   const auto in = file("in.csv", "time_ms,r,p,y,qw,qx,qy,qz\n1000,0.1,0.2,0.3,1,0,0,0\n");
-  Graph g = build(R"(nodes:
-  src:
-    type: csv_source
-    params:
-      path: )" + in +
-                  R"(
-      time: time_ms
+  Graph g = build(source_head(in) + R"(      time: time_ms
       time_scale: 0.001
       outputs:
         att: {type: euler, columns: [r, p, y]}
@@ -248,8 +236,7 @@ TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
   const auto in = file("in.csv", "t,ax,ay\n0,1,2\n");
   const auto expect_error = [&](const std::string& outputs, int line, const std::string& fragment) {
     try {
-      Graph g = build("nodes:\n  src:\n    type: csv_source\n    params:\n      path: " + in +
-                      "\n      outputs:\n" + outputs + sink_of({"src.a"}));
+      Graph g = build(source_head(in) + "      outputs:\n" + outputs + sink_of({"src.a"}));
       g.run();
       FAIL() << "no error; expected: " << fragment;
     } catch (const ConfigError& e) {
@@ -272,8 +259,8 @@ TEST_F(CsvNodes, ConfigurationErrorsNameTheYamlLine) {
   // No time column and no rate: the error points at the params and says what to do.
   const auto no_time = file("no_time.csv", "ax\n1\n");
   try {
-    Graph g = build("nodes:\n  src:\n    type: csv_source\n    params:\n      path: " + no_time +
-                    "\n      outputs: {a: {type: scalar, columns: [ax]}}\n" + sink_of({"src.a"}));
+    Graph g = build(source_head(no_time) + "      outputs: {a: {type: scalar, columns: [ax]}}\n" +
+                    sink_of({"src.a"}));
     g.run();
     FAIL() << "no error for a missing time column";
   } catch (const ConfigError& e) {

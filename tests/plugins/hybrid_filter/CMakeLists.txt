@@ -1,6 +1,7 @@
 # The seed's hybrid filter: its estimator classes and plugins gravity_monitor, adaptive_window,
 # imu_model and hybrid_filter (ALGORITHM §2, §4.2, §5, §7.3, §9).
-fusegraph_add_test(hybrid_estimators_test SOURCES hybrid_estimators_test.cc
+fusegraph_add_test(hybrid_estimators_test
+  SOURCES hybrid_estimators_test.cc hybrid_drift_angle_filter_test.cc
   LIBRARIES gravity_monitor_objects hybrid_filter_objects plugin_entry)
 # T1's Monte Carlo over the (λ_d, λ_f) grid is a statistical test (label statistical).
 fusegraph_add_test(hybrid_stability_test STATISTICAL_TESTS "Stability.T1*"

@@ -50,6 +50,16 @@ HybridConfig hybrid_for(const GaitScenario& s, HybridMode mode) {
   return c;
 }
 
+// The estimator's input of a gait sample (stamp, gyro, accel); QRI as given.
+HybridInput gait_input(const GaitSample& d, bool qri = false) {
+  HybridInput in;
+  in.stamp = d.t;
+  in.gyro = d.gyro;
+  in.accel = d.accel;
+  in.qri = qri;
+  return in;
+}
+
 RunResult run(const std::vector<GaitSample>& data, const GaitScenario& s, const HybridConfig& hc,
               bool corrupt = false) {
   GravityMonitor f1(monitor_for(s));
@@ -61,10 +71,7 @@ RunResult run(const std::vector<GaitSample>& data, const GaitScenario& s, const 
   int count = 0, dcount = 0, tp = 0, fp = 0, fn = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
     const GaitSample& d = data[k];
-    HybridInput in;
-    in.stamp = d.t;
-    in.gyro = d.gyro;
-    in.accel = d.accel;
+    HybridInput in = gait_input(d);
     if (corrupt && k % 97 == 0) in.accel(k % 3) = std::numeric_limits<double>::quiet_NaN();
     if (corrupt && k % 389 == 0) in.gyro(1) = std::numeric_limits<double>::infinity();
     clock.tick(d.t);
@@ -153,10 +160,7 @@ TEST(HybridScenario, NonFiniteSamplesAreCountedAndNeverPropagate) {
   est.initialize(data[0].euler, Eigen::Vector3d::Zero());
   std::int64_t bad_accel = 0, bad_gyro = 0;
   for (std::size_t k = 0; k < data.size(); ++k) {
-    HybridInput in;
-    in.stamp = data[k].t;
-    in.gyro = data[k].gyro;
-    in.accel = data[k].accel;
+    HybridInput in = gait_input(data[k]);
     if (k % 97 == 0) {
       in.accel(k % 3) = std::numeric_limits<double>::quiet_NaN();
       ++bad_accel;
@@ -198,11 +202,7 @@ TEST(HybridScenario, InitialisationFromRestEstimatesNoiseBiasAndTilt) {
   const int rest_samples = static_cast<int>(4.0 * s.rate);
   HybridOrientationEstimator est(hc);
   for (int k = 0; k < rest_samples; ++k) {
-    HybridInput in;
-    in.stamp = data[k].t;
-    in.gyro = data[k].gyro;
-    in.accel = data[k].accel;
-    in.qri = true;
+    const HybridInput in = gait_input(data[k], /*qri=*/true);
     EXPECT_EQ(est.step(in).initializing, k < rest_samples - 1) << k;
   }
   EXPECT_FALSE(est.output().initializing);
@@ -241,11 +241,7 @@ TEST(HybridScenario, AStartInMotionIsNotLearntAsRest) {
   HybridOrientationEstimator est(hc);
   double started = -1.0;
   for (const auto& d : data) {
-    HybridInput in;
-    in.stamp = d.t;
-    in.gyro = d.gyro;
-    in.accel = d.accel;
-    in.qri = true;
+    const HybridInput in = gait_input(d, /*qri=*/true);
     if (!est.step(in).initializing && started < 0.0) started = d.t;
   }
   EXPECT_TRUE(est.rest_not_found());
@@ -276,10 +272,7 @@ TEST(HybridScenario, AnAbsurdGyroSampleIsRejectedOrRecoveredFrom) {
     est.initialize(data[0].euler, Eigen::Vector3d::Zero());
     double worst_after = 0.0;
     for (std::size_t k = 0; k < data.size(); ++k) {
-      HybridInput in;
-      in.stamp = data[k].t;
-      in.gyro = data[k].gyro;
-      in.accel = data[k].accel;
+      HybridInput in = gait_input(data[k]);
       if (k == spike) in.gyro(0) = value;
       clock.tick(data[k].t);
       const auto& m = f1.step(in.accel, &in.gyro, clock.dt(), clock.median_dt());
@@ -316,11 +309,7 @@ TEST(HybridScenario, ResetForgetsWhatTheRestMeasured) {
   auto pass = [&] {
     std::vector<Eigen::Vector4d> q;
     for (const auto& d : data) {
-      HybridInput in;
-      in.stamp = d.t;
-      in.gyro = d.gyro;
-      in.accel = d.accel;
-      in.qri = true;
+      const HybridInput in = gait_input(d, /*qri=*/true);
       q.push_back(est.step(in).quaternion);
     }
     return q;
