@@ -8,7 +8,7 @@ fusegraph_add_test(attitude_reference_test
   SOURCES attitude_filter_reference_test.cc attitude_smoother_reference_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
 fusegraph_add_test(attitude_properties_test
-  SOURCES attitude_rotation_bias_test.cc attitude_walk_test.cc
+  SOURCES attitude_rotation_bias_test.cc attitude_bias_at_rest_test.cc attitude_walk_test.cc
   LIBRARIES attitude_objects plugin_entry simulate)
 fusegraph_add_test(attitude_robustness_test
   SOURCES attitude_bad_samples_test.cc attitude_bad_stamps_test.cc
