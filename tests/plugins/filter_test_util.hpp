@@ -1,5 +1,6 @@
 // Helpers for the filter plugin tests (kalman_filter, extended_kalman_filter): a temporary
-// folder, CSV files in and out, and graphs built from YAML with statically linked plugins.
+// folder, CSV files in and out, and graphs built from YAML with statically linked plugins, run
+// and their sink read back.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -60,6 +61,15 @@ inline Table read_csv(const std::string& path) {
   return t;
 }
 
+/// The YAML line of a csv_source `imu` reading `file` with vector3 outputs gyro (columns gx, gy,
+/// gz) and accel (ax, ay, az), then `more_outputs` (", name: {type: ..., columns: [...]}").
+inline std::string imu_source_yaml(const std::string& file, const std::string& more_outputs = "") {
+  return "  imu: {type: csv_source, params: {path: " + file +
+         ", outputs: {gyro: {type: vector3, columns: [gx, gy, gz]}, accel: {type: vector3, "
+         "columns: [ax, ay, az]}" +
+         more_outputs + "}}}\n";
+}
+
 /// A fresh temporary folder per test, removed afterwards.
 class TempDirTest : public ::testing::Test {
  protected:
@@ -67,6 +77,14 @@ class TempDirTest : public ::testing::Test {
     return tmp_.write(name, content);
   }
   std::string path(const std::string& name) const { return tmp_.path(name); }
+  /// Builds `yaml` in the folder, runs it and reads back its sink's out.csv; the run's summary
+  /// in *summary if given.
+  Table run_to_table(const std::string& yaml, RunSummary* summary = nullptr) const {
+    Graph g = build_graph(yaml, dir_.string());
+    const RunSummary s = g.run();
+    if (summary) *summary = s;
+    return read_csv(path("out.csv"));
+  }
   test_support::TempDir tmp_{"fusegraph_math"};
   const std::filesystem::path dir_ = tmp_.root();
 };

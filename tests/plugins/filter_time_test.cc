@@ -113,18 +113,15 @@ TEST_F(EkfTimeNode, LongGapReinitialisesTheTiltAtTheNextAccelerometerSample) {
   }
   file("gap.csv", csv.str());
   const std::string yaml =
-      "nodes:\n"
-      "  imu: {type: csv_source, params: {path: gap.csv, outputs: {gyro: {type: vector3, "
-      "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
+      "nodes:\n" + imu_source_yaml("gap.csv") +
       "  ekf: {type: extended_kalman_filter, params: {max_gap_s: 0.5}}\n"
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, covariance]}}\n"
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, ekf.euler -> out.euler,\n"
       "  ekf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  const RunSummary summary = g.run();
+  RunSummary summary;
+  const Table out = run_to_table(yaml, &summary);
   EXPECT_EQ(report_count(summary, "ekf", "long stamp gaps"), 1);
   EXPECT_EQ(report_count(summary, "ekf", "tilt re-acquisitions"), 1);
-  const Table out = read_csv(path("out.csv"));
   ASSERT_EQ(out.rows(), 210u);
   EXPECT_NEAR(out.at("euler.pitch")[200], 0.5, 1e-9) << "re-initialised from the accelerometer";
   EXPECT_NEAR(out.at("covariance.00")[200], 0.035 * 0.035, 1e-12) << "initial roll variance";
@@ -193,11 +190,10 @@ TEST_F(KalmanTimeNode, ContinuousFormOnIrregularStampsMatchesPerStepDiscretisati
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
       "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
       "              kf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  const RunSummary summary = g.run();
+  RunSummary summary;
+  const Table out = run_to_table(yaml, &summary);
   EXPECT_EQ(report_count(summary, "kf", "long stamp gaps"), 1);
   EXPECT_GT(report_count(summary, "kf", "stamp gaps"), 100);
-  const Table out = read_csv(path("out.csv"));
   ASSERT_EQ(out.rows(), t.size());
   Eigen::Vector2d x(1, 0);
   Eigen::Matrix2d p = Eigen::Matrix2d::Identity();
@@ -240,9 +236,7 @@ TEST_F(KalmanTimeNode, DiscreteQOfTheContinuousFormScalesWithDt) {
       "       R: [[1]], P0: [[2]]}}\n"
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [covariance]}}\n"
       "connections: [src.y -> kf.y, kf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  g.run();
-  const Table out = read_csv(path("out.csv"));
+  const Table out = run_to_table(yaml);
   SampleClock clock;
   for (double s : t) clock.tick(s);  // the same median as the node's (same stamps)
   ASSERT_EQ(out.header.size(), 2u);  // t and the one covariance cell

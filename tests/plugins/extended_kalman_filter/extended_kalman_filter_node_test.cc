@@ -254,11 +254,10 @@ TEST_F(EkfNodeTest, GraphRunCountsNaNInputsAndNeverEmitsNaN) {
         "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, quaternion, nis]}}\n"
         "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, ekf.euler -> out.euler,\n"
         "  ekf.quaternion -> out.quaternion, ekf.nis -> out.nis]\n";
-    Graph g = build_graph(yaml, dir_.string());
-    const RunSummary s = g.run();
+    RunSummary s;
+    const Table out = run_to_table(yaml, &s);
     EXPECT_EQ(report_count(s, "ekf", "gyro_missing"), 1);
     EXPECT_EQ(report_count(s, "ekf", "accel_missing"), 3);
-    const Table out = read_csv(path("out.csv"));
     ASSERT_EQ(out.rows(), t.gyro.size());
     for (size_t k = 0; k < out.rows(); ++k) {
       ASSERT_TRUE(std::isfinite(out.at("euler.roll")[k])) << k;
@@ -276,17 +275,12 @@ TEST_F(EkfNodeTest, GraphRunCountsNaNInputsAndNeverEmitsNaN) {
 
 TEST_F(EkfNodeTest, UnknownModelIsAConfigError) {
   file("imu.csv", "t,gx,gy,gz,ax,ay,az\n0,0,0,0,0,0,9.81\n");
-  const std::string yaml =
-      "nodes:\n"
-      "  imu: {type: csv_source, params: {path: imu.csv, outputs: {gyro: {type: vector3, "
-      "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
-      "  ekf: {type: extended_kalman_filter, params: {model: nine_state}}\n"
-      "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel]\n";
+  const std::string yaml = "nodes:\n" + imu_source_yaml("imu.csv") +
+                           "  ekf: {type: extended_kalman_filter, params: {model: nine_state}}\n"
+                           "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel]\n";
   EXPECT_THROW(build_graph(yaml, dir_.string()), ConfigError);
   const std::string tau =
-      "nodes:\n"
-      "  imu: {type: csv_source, params: {path: imu.csv, outputs: {gyro: {type: vector3, "
-      "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
+      "nodes:\n" + imu_source_yaml("imu.csv") +
       "  ekf: {type: extended_kalman_filter, params: {model: orientation, tau_s: [1, 2]}}\n"
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel]\n";
   try {
@@ -349,20 +343,17 @@ TEST_F(EkfNodeTest, SixStateSwitchPortsGateTheRows) {
   }
   file("imu.csv", csv.str());
   const std::string yaml =
-      "nodes:\n"
-      "  imu: {type: csv_source, params: {path: imu.csv, outputs: {gyro: {type: vector3, "
-      "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}, rate: {type: "
-      "'vector<2>', columns: [rx, ry]}, gt: {type: flag, columns: [gt]}, gd: {type: flag, "
-      "columns: [gd]}}}}\n"
+      "nodes:\n" +
+      imu_source_yaml("imu.csv",
+                      ", rate: {type: 'vector<2>', columns: [rx, ry]}, gt: {type: flag, "
+                      "columns: [gt]}, gd: {type: flag, columns: [gd]}") +
       "  ekf: {type: extended_kalman_filter, params: {model: six_state, tilt_rate_input: true,\n"
       "        switch_inputs: true}}\n"
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, innovation, nis]}}\n"
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, imu.rate -> ekf.tilt_rate,\n"
       "  imu.gt -> ekf.gamma_theta, imu.gd -> ekf.gamma_d, ekf.euler -> out.euler,\n"
       "  ekf.innovation -> out.innovation, ekf.nis -> out.nis]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  g.run();
-  const Table out = read_csv(path("out.csv"));
+  const Table out = run_to_table(yaml);
   ASSERT_EQ(out.rows(), t.gyro.size());
   for (size_t k = 1; k < out.rows(); ++k) {
     const bool gt = (k / 50) % 2 == 0, gd = k >= 200;

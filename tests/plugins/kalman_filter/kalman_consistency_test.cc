@@ -23,93 +23,125 @@ double chi2_quantile(double nu, double z) {
   return nu * c * c * c;
 }
 
-class KalmanConsistencyTest : public TempDirTest {};
+constexpr int kSteps = 20000;
+constexpr double kT = 0.1, kSigmaA = 1.0, kSigmaY = 0.5;
 
-TEST_F(KalmanConsistencyTest, SmootherIsTighterAndBothAreConsistent) {
-  constexpr int kSteps = 20000;
-  constexpr double kT = 0.1, kSigmaA = 1.0, kSigmaY = 0.5;
+// The target's true states and its position measurements (every 7th missing) as CSV rows t, y.
+struct SimulatedTarget {
+  std::vector<Eigen::Vector2d> truth;
+  std::string csv;
+};
+
+SimulatedTarget simulate_target() {
   Eigen::Matrix2d phi;
   phi << 1, kT, 0, 1;
   const Eigen::Vector2d g(kT * kT / 2, kT);
   std::mt19937_64 rng(20261216);
   std::normal_distribution<double> normal(0.0, 1.0);
   // x[0] ~ N(x0 = 0, P0 = I), as the filter is told.
-  std::vector<Eigen::Vector2d> truth(kSteps);
-  truth[0] = Eigen::Vector2d(normal(rng), normal(rng));
+  SimulatedTarget target;
+  target.truth.resize(kSteps);
+  target.truth[0] = Eigen::Vector2d(normal(rng), normal(rng));
   std::ostringstream csv;
   csv.precision(17);
   csv << "t,y\n";
   for (int k = 0; k < kSteps; ++k) {
-    if (k > 0) truth[k] = phi * truth[k - 1] + g * (kSigmaA * normal(rng));
-    const double y = truth[k][0] + kSigmaY * normal(rng);
+    if (k > 0) target.truth[k] = phi * target.truth[k - 1] + g * (kSigmaA * normal(rng));
+    const double y = target.truth[k][0] + kSigmaY * normal(rng);
     csv << kT * k << ",";
     if (k % 7 != 3) csv << y;
     csv << "\n";
   }
-  file("in.csv", csv.str());
+  target.csv = csv.str();
+  return target;
+}
+
+// kalman_filter (xf, pf) and kalman_smoother (xs, ps) side by side on in.csv, told the model.
+std::string filter_and_smoother_pipeline() {
   const std::string model =
       "{Phi: [[1, 0.1], [0, 1]], H: [[1, 0]], G: [[0.005], [0.1]], Q_w: [[1.0]], R: [[0.25]], "
       "x0: [0, 0], P0: [[1, 0], [0, 1]]}";
-  const std::string yaml =
-      "nodes:\n"
-      "  src: {type: csv_source, params: {path: in.csv, outputs: {y: {type: 'vector<1>', "
-      "columns: [y]}}}}\n"
-      "  kf: {type: kalman_filter, params: " +
-      model +
-      "}\n"
-      "  ks: {type: kalman_smoother, params: " +
-      model +
-      "}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [xf, pf, xs, ps]}}\n"
-      "connections: [src.y -> kf.y, src.y -> ks.y, kf.state -> out.xf, kf.covariance -> out.pf,\n"
-      "              ks.state -> out.xs, ks.covariance -> out.ps]\n";
-  build_graph(yaml, dir_.string()).run();
-  const Table out = read_csv(path("out.csv"));
-  ASSERT_EQ(out.rows(), static_cast<size_t>(kSteps));
+  return "nodes:\n"
+         "  src: {type: csv_source, params: {path: in.csv, outputs: {y: {type: 'vector<1>', "
+         "columns: [y]}}}}\n"
+         "  kf: {type: kalman_filter, params: " +
+         model +
+         "}\n"
+         "  ks: {type: kalman_smoother, params: " +
+         model +
+         "}\n"
+         "  out: {type: csv_sink, params: {path: out.csv, inputs: [xf, pf, xs, ps]}}\n"
+         "connections: [src.y -> kf.y, src.y -> ks.y, kf.state -> out.xf, kf.covariance -> "
+         "out.pf,\n"
+         "              ks.state -> out.xs, ks.covariance -> out.ps]\n";
+}
 
-  auto vec = [&](const std::string& name, int k) {
-    return Eigen::Vector2d(out.at(name + ".0")[k], out.at(name + ".1")[k]);
-  };
-  auto mat = [&](const std::string& name, int k) {
-    Eigen::Matrix2d m;
-    m << out.at(name + ".00")[k], out.at(name + ".01")[k], out.at(name + ".10")[k],
-        out.at(name + ".11")[k];
-    return m;
-  };
-  double worst_order = 0.0, nees_f = 0.0, nees_s = 0.0;
-  Eigen::Vector2d sq_f = Eigen::Vector2d::Zero(), sq_s = Eigen::Vector2d::Zero();
+Eigen::Vector2d vec(const Table& out, const std::string& name, int k) {
+  return Eigen::Vector2d(out.at(name + ".0")[k], out.at(name + ".1")[k]);
+}
+
+Eigen::Matrix2d mat(const Table& out, const std::string& name, int k) {
+  Eigen::Matrix2d m;
+  m << out.at(name + ".00")[k], out.at(name + ".01")[k], out.at(name + ".10")[k],
+      out.at(name + ".11")[k];
+  return m;
+}
+
+// The filter's and the smoother's errors against the truth over the run.
+struct ErrorStatistics {
+  double worst_order = 0.0;           // the most negative eigenvalue of P[k|k] − P[k|N], relative
+  double nees_f = 0.0, nees_s = 0.0;  // NEES summed over `samples` samples 100 steps apart
+  Eigen::Vector2d sq_f = Eigen::Vector2d::Zero(), sq_s = Eigen::Vector2d::Zero();  // Σ e²
   int samples = 0;
+};
+
+ErrorStatistics error_statistics(const Table& out, const std::vector<Eigen::Vector2d>& truth) {
+  ErrorStatistics e;
   for (int k = 0; k < kSteps; ++k) {
-    const Eigen::Matrix2d pf = mat("pf", k), ps = mat("ps", k);
+    const Eigen::Matrix2d pf = mat(out, "pf", k), ps = mat(out, "ps", k);
     // Loewner order: the smallest eigenvalue of P[k|k] − P[k|N], relative to P[k|k]'s scale.
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(pf - ps);
     const double lo = es.eigenvalues().minCoeff() / pf.cwiseAbs().maxCoeff();
-    worst_order = std::min(worst_order, lo);
-    const Eigen::Vector2d ef = truth[k] - vec("xf", k), esm = truth[k] - vec("xs", k);
-    sq_f += ef.cwiseAbs2();
-    sq_s += esm.cwiseAbs2();
+    e.worst_order = std::min(e.worst_order, lo);
+    const Eigen::Vector2d ef = truth[k] - vec(out, "xf", k), esm = truth[k] - vec(out, "xs", k);
+    e.sq_f += ef.cwiseAbs2();
+    e.sq_s += esm.cwiseAbs2();
     if (k % 100 == 50) {
-      nees_f += ef.dot(pf.ldlt().solve(ef));
-      nees_s += esm.dot(ps.ldlt().solve(esm));
-      ++samples;
+      e.nees_f += ef.dot(pf.ldlt().solve(ef));
+      e.nees_s += esm.dot(ps.ldlt().solve(esm));
+      ++e.samples;
     }
   }
-  EXPECT_GE(worst_order, -1e-12) << "P[k|N] ⪯ P[k|k] violated";
-  EXPECT_TRUE(mat("pf", kSteps - 1).isApprox(mat("ps", kSteps - 1), 1e-14));
-  EXPECT_LT(mat("ps", 0).trace(), 0.9 * mat("pf", 0).trace());  // the future helps the start
-  EXPECT_LT(sq_s[0], sq_f[0]);
-  EXPECT_LT(sq_s[1], sq_f[1]);
+  return e;
+}
 
-  const double nu = 2.0 * samples;
-  const double lo = chi2_quantile(nu, -2.5758) / samples, hi = chi2_quantile(nu, 2.5758) / samples;
-  std::cout << "mean NEES over " << samples << " samples: filter " << nees_f / samples
-            << ", smoother " << nees_s / samples << " (99 % interval [" << lo << ", " << hi
-            << "]); RMS error filter " << (sq_f / kSteps).cwiseSqrt().transpose() << ", smoother "
-            << (sq_s / kSteps).cwiseSqrt().transpose() << "\n";
-  EXPECT_GT(nees_f / samples, lo);
-  EXPECT_LT(nees_f / samples, hi);
-  EXPECT_GT(nees_s / samples, lo);
-  EXPECT_LT(nees_s / samples, hi);
+class KalmanConsistencyTest : public TempDirTest {};
+
+TEST_F(KalmanConsistencyTest, SmootherIsTighterAndBothAreConsistent) {
+  const SimulatedTarget target = simulate_target();
+  file("in.csv", target.csv);
+  const Table out = run_to_table(filter_and_smoother_pipeline());
+  ASSERT_EQ(out.rows(), static_cast<size_t>(kSteps));
+  const ErrorStatistics e = error_statistics(out, target.truth);
+
+  EXPECT_GE(e.worst_order, -1e-12) << "P[k|N] ⪯ P[k|k] violated";
+  EXPECT_TRUE(mat(out, "pf", kSteps - 1).isApprox(mat(out, "ps", kSteps - 1), 1e-14));
+  EXPECT_LT(mat(out, "ps", 0).trace(),
+            0.9 * mat(out, "pf", 0).trace());  // the future helps the start
+  EXPECT_LT(e.sq_s[0], e.sq_f[0]);
+  EXPECT_LT(e.sq_s[1], e.sq_f[1]);
+
+  const double nu = 2.0 * e.samples;
+  const double lo = chi2_quantile(nu, -2.5758) / e.samples;
+  const double hi = chi2_quantile(nu, 2.5758) / e.samples;
+  std::cout << "mean NEES over " << e.samples << " samples: filter " << e.nees_f / e.samples
+            << ", smoother " << e.nees_s / e.samples << " (99 % interval [" << lo << ", " << hi
+            << "]); RMS error filter " << (e.sq_f / kSteps).cwiseSqrt().transpose() << ", smoother "
+            << (e.sq_s / kSteps).cwiseSqrt().transpose() << "\n";
+  EXPECT_GT(e.nees_f / e.samples, lo);
+  EXPECT_LT(e.nees_f / e.samples, hi);
+  EXPECT_GT(e.nees_s / e.samples, lo);
+  EXPECT_LT(e.nees_s / e.samples, hi);
 }
 
 }  // namespace

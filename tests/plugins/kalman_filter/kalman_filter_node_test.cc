@@ -67,82 +67,121 @@ const char* kModel =
     "      x0: [1.0, -1.0, 0.5]\n"
     "      P0: [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.5]]\n";
 
+// kModel as matrices, for the textbook filter.
+struct TextbookModel {
+  Eigen::Matrix3d phi, q, p0;
+  Eigen::Vector3d gamma, x0;
+  Eigen::Matrix<double, 2, 3> h;
+  Eigen::Vector2d dm, d;
+  Eigen::Matrix2d r;
+};
+
+TextbookModel textbook_model() {
+  TextbookModel m;
+  m.phi << 0.9, 0.1, 0.0, -0.05, 0.95, 0.02, 0.0, 0.1, 0.8;
+  m.gamma = Eigen::Vector3d(0.0, 0.1, 0.5);
+  m.x0 = Eigen::Vector3d(1.0, -1.0, 0.5);
+  m.h << 1.0, 0.0, 0.5, 0.0, 1.0, -0.3;
+  m.dm = Eigen::Vector2d(0.2, 0.0);
+  m.d = Eigen::Vector2d(0.1, -0.4);
+  m.q << 0.01, 0.002, 0.0, 0.002, 0.02, 0.0, 0.0, 0.0, 0.03;
+  m.r << 0.3, 0.05, 0.05, 0.2;
+  m.p0 = Eigen::Vector3d(2.0, 1.0, 0.5).asDiagonal();
+  return m;
+}
+
+// What the textbook update gives besides the corrected x and P (NaN where there is no update).
+struct TextbookUpdate {
+  Eigen::Matrix<double, 3, 2> gain = Eigen::Matrix<double, 3, 2>::Constant(std::nan(""));
+  double nis = std::nan("");
+  double ll = std::nan("");
+};
+
+// The standard covariance form with an explicit inverse: x and P corrected in place.
+TextbookUpdate textbook_update(const TextbookModel& m, const Eigen::Vector2d& y, double u,
+                               Eigen::Vector3d& x, Eigen::Matrix3d& p) {
+  TextbookUpdate out;
+  const Eigen::Vector2d e = y - (m.h * x + m.dm * u + m.d);
+  const Eigen::Matrix2d s = m.h * p * m.h.transpose() + m.r;
+  out.gain = p * m.h.transpose() * s.inverse();
+  x = x + out.gain * e;
+  p = (Eigen::Matrix3d::Identity() - out.gain * m.h) * p;
+  out.nis = e.dot(s.inverse() * e);
+  // The Gaussian density of e ~ N(0, S) in closed form (explicit determinant).
+  out.ll = -0.5 * (out.nis + std::log(s.determinant()) + 2.0 * std::log(2.0 * M_PI));
+  return out;
+}
+
+// Row k of the columns "<name>.<i>" against x.
+void expect_vector_row(const Table& out, const std::string& name, int k, const Eigen::Vector3d& x) {
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_NEAR(out.at(name + "." + std::to_string(i))[k], x[i], 1e-9) << "k=" << k;
+  }
+}
+
+// Row k of the columns "<name>.<i><j>" against p.
+void expect_matrix_row(const Table& out, const std::string& name, int k, const Eigen::Matrix3d& p) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      ASSERT_NEAR(out.at(name + "." + std::to_string(i) + std::to_string(j))[k], p(i, j), 1e-9)
+          << "k=" << k;
+    }
+  }
+}
+
+// Row k of the gain columns (row-major: K_ij at i·m + j): kg after an update, NaN without one.
+void expect_gain_row(const Table& out, int k, const Eigen::Matrix<double, 3, 2>& kg, bool updated) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      const double g = out.at("gain." + std::to_string(i * 2 + j))[k];
+      if (updated) {
+        ASSERT_NEAR(g, kg(i, j), 1e-9) << "K" << i << j << " k=" << k;
+      } else {
+        ASSERT_TRUE(std::isnan(g)) << "no update, no gain at k=" << k;
+      }
+    }
+  }
+}
+
 TEST_F(KalmanFilterNodeTest, MatchesTextbookFilterForBothInputTimings) {
   std::vector<Eigen::Vector2d> ys;
   std::vector<double> us;
   std::vector<bool> valid;
   const int rows = 60;
   write_input(rows, ys, us, valid);
-  Eigen::Matrix3d phi, q, p0;
-  phi << 0.9, 0.1, 0.0, -0.05, 0.95, 0.02, 0.0, 0.1, 0.8;
-  const Eigen::Vector3d gamma(0.0, 0.1, 0.5), x0(1.0, -1.0, 0.5);
-  Eigen::Matrix<double, 2, 3> h;
-  h << 1.0, 0.0, 0.5, 0.0, 1.0, -0.3;
-  const Eigen::Vector2d dm(0.2, 0.0), d(0.1, -0.4);
-  q << 0.01, 0.002, 0.0, 0.002, 0.02, 0.0, 0.0, 0.0, 0.03;
-  Eigen::Matrix2d r;
-  r << 0.3, 0.05, 0.05, 0.2;
-  p0 = Eigen::Vector3d(2.0, 1.0, 0.5).asDiagonal();
+  const TextbookModel m = textbook_model();
 
   for (const std::string timing : {"previous", "current"}) {
     SCOPED_TRACE(timing);
-    Graph g = build_graph(pipeline(std::string(kModel) + "      input_timing: " + timing + "\n"),
-                          dir_.string());
-    const RunSummary summary = g.run();
+    RunSummary summary;
+    const Table out = run_to_table(
+        pipeline(std::string(kModel) + "      input_timing: " + timing + "\n"), &summary);
     EXPECT_EQ(report_count(summary, "kf", "measurements_missing"),
               std::count(valid.begin(), valid.end(), false));
-    const Table out = read_csv(path("out.csv"));
     ASSERT_EQ(out.rows(), static_cast<size_t>(rows));
-    Eigen::Vector3d x = x0;
-    Eigen::Matrix3d p = p0;
+    Eigen::Vector3d x = m.x0;
+    Eigen::Matrix3d p = m.p0;
     for (int k = 0; k < rows; ++k) {
       if (k > 0) {
         const double u = timing == "previous" ? us[k - 1] : us[k];
-        x = phi * x + gamma * u;
-        p = phi * p * phi.transpose() + q;
+        x = m.phi * x + m.gamma * u;
+        p = m.phi * p * m.phi.transpose() + m.q;
       }
       // The textbook one-step prediction x[k|k−1] = Φ x + Γ u*, P[k|k−1] = Φ P Φᵀ + Q.
-      for (int i = 0; i < 3; ++i) {
-        ASSERT_NEAR(out.at("xp." + std::to_string(i))[k], x[i], 1e-9) << "k=" << k;
-        for (int j = 0; j < 3; ++j)
-          ASSERT_NEAR(out.at("pp." + std::to_string(i) + std::to_string(j))[k], p(i, j), 1e-9);
-      }
-      double nis = std::nan("");
-      double ll = std::nan("");
-      Eigen::Matrix<double, 3, 2> kg = Eigen::Matrix<double, 3, 2>::Constant(std::nan(""));
+      ASSERT_NO_FATAL_FAILURE(expect_vector_row(out, "xp", k, x));
+      ASSERT_NO_FATAL_FAILURE(expect_matrix_row(out, "pp", k, p));
+      const TextbookUpdate update =
+          valid[k] ? textbook_update(m, ys[k], us[k], x, p) : TextbookUpdate{};
+      ASSERT_NO_FATAL_FAILURE(expect_gain_row(out, k, update.gain, valid[k]));
       if (valid[k]) {
-        const Eigen::Vector2d e = ys[k] - (h * x + dm * us[k] + d);
-        const Eigen::Matrix2d s = h * p * h.transpose() + r;
-        kg = p * h.transpose() * s.inverse();
-        x = x + kg * e;
-        p = (Eigen::Matrix3d::Identity() - kg * h) * p;
-        nis = e.dot(s.inverse() * e);
-        // The Gaussian density of e ~ N(0, S) in closed form (explicit determinant).
-        ll = -0.5 * (nis + std::log(s.determinant()) + 2.0 * std::log(2.0 * M_PI));
-      }
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 2; ++j) {  // row-major: K_ij at i·m + j
-          const double g = out.at("gain." + std::to_string(i * 2 + j))[k];
-          if (valid[k]) {
-            ASSERT_NEAR(g, kg(i, j), 1e-9) << "K" << i << j << " k=" << k;
-          } else {
-            ASSERT_TRUE(std::isnan(g)) << "no update, no gain at k=" << k;
-          }
-        }
-      if (valid[k]) {
-        ASSERT_NEAR(out.at("ll")[k], ll, 1e-9) << k;
+        ASSERT_NEAR(out.at("ll")[k], update.ll, 1e-9) << k;
       } else {
         ASSERT_TRUE(std::isnan(out.at("ll")[k])) << "no update, no log-likelihood at k=" << k;
       }
-      for (int i = 0; i < 3; ++i) {
-        ASSERT_NEAR(out.at("state." + std::to_string(i))[k], x[i], 1e-9) << "k=" << k;
-        for (int j = 0; j < 3; ++j)
-          ASSERT_NEAR(out.at("covariance." + std::to_string(i) + std::to_string(j))[k], p(i, j),
-                      1e-9)
-              << k;
-      }
+      ASSERT_NO_FATAL_FAILURE(expect_vector_row(out, "state", k, x));
+      ASSERT_NO_FATAL_FAILURE(expect_matrix_row(out, "covariance", k, p));
       if (valid[k]) {
-        ASSERT_NEAR(out.at("nis")[k], nis, 1e-8 * std::max(1.0, nis)) << k;
+        ASSERT_NEAR(out.at("nis")[k], update.nis, 1e-8 * std::max(1.0, update.nis)) << k;
       } else {
         ASSERT_TRUE(std::isnan(out.at("nis")[k])) << "no update, no NIS at k=" << k;
       }
@@ -164,9 +203,7 @@ TEST_F(KalmanFilterNodeTest, ContinuousFormIsDiscretisedExactly) {
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
       "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
       "              kf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  g.run();
-  const Table out = read_csv(path("out.csv"));
+  const Table out = run_to_table(yaml);
   const double t = 0.1, qd = 2.0;
   Eigen::Matrix2d phi, q;
   phi << 1, t, 0, 1;

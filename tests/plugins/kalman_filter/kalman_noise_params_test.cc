@@ -35,9 +35,7 @@ class KalmanNoiseParamsTest : public TempDirTest {
 
   // Builds and runs; every output must be finite where valid.
   Table run(const std::string& params, const std::string& form = "discrete") {
-    Graph g = build_graph(pipeline(params, form), dir_.string());
-    g.run();
-    return read_csv(path("out.csv"));
+    return run_to_table(pipeline(params, form));
   }
 
   void expect_error(const std::string& params, const std::string& key, const std::string& what,

@@ -57,11 +57,10 @@ TEST_F(KalmanSmootherTest, ReproducesPykalmanSmoothedRobot) {
       "\n  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
       "connections:\n  - src.b -> ks.u\n  - src.z -> ks.y\n"
       "  - ks.state -> out.state\n  - ks.covariance -> out.covariance\n";
-  Graph g = build_graph(yaml, dir_.string());
-  const RunSummary summary = g.run();
+  RunSummary summary;
+  const Table out = run_to_table(yaml, &summary);
   EXPECT_EQ(report_count(summary, "ks", "steps smoothed"), 501);
   EXPECT_EQ(report_count(summary, "ks", "bytes per step"), 8 * (1 + 2 * 5 + 2 * 25) + 4);
-  const Table out = read_csv(path("out.csv"));
   const Table expected = read_csv((kOracle / "expected_smoothed.csv").string());
   ASSERT_EQ(expected.rows(), 501u);
   ASSERT_EQ(out.rows(), expected.rows());
@@ -113,8 +112,7 @@ TEST_F(KalmanSmootherTest, BuildingHeightFilterAndSmootherMatchTheBook) {
   const double p10 = 1.0 / (1.0 / 225.0 + 10.0 / 25.0);
   const double x10 = p10 * (60.0 / 225.0 + sum / 25.0);
 
-  build_graph(building_pipeline("kalman_filter"), dir_.string()).run();
-  const Table filtered = read_csv(path("out.csv"));
+  const Table filtered = run_to_table(building_pipeline("kalman_filter"));
   ASSERT_EQ(filtered.rows(), 10u);
   // The book's published result after the 10th measurement: estimate 49.57 m (to the 0.01 m it
   // prints), estimate uncertainty 2.47 m² (the closed form above gives 2.4725; printed to 0.01).
@@ -127,8 +125,7 @@ TEST_F(KalmanSmootherTest, BuildingHeightFilterAndSmootherMatchTheBook) {
   EXPECT_NEAR(filtered.at("covariance")[9], p10, 1e-12);
 
   // Smoothed: a constant given all ten measurements is the same at every sample.
-  build_graph(building_pipeline("kalman_smoother"), dir_.string()).run();
-  const Table smoothed = read_csv(path("out.csv"));
+  const Table smoothed = run_to_table(building_pipeline("kalman_smoother"));
   ASSERT_EQ(smoothed.rows(), 10u);
   for (size_t k = 0; k < 10; ++k) {
     EXPECT_NEAR(smoothed.at("state")[k], x10, 1e-11) << k;
