@@ -57,6 +57,25 @@ inline std::string compare_arguments(const std::vector<std::string>& pipelines,
   return a;
 }
 
+/// A shipped scenario simulated into a folder and `fusegraph compare` run on it.
+struct ScenarioComparison {
+  SimulationResult sim;
+  std::string out;  // compare's output folder: estimate_path(out, pipeline, scenario)
+  int exit_status = -1;
+};
+
+/// Simulates configs/scenarios/<scenario>.yaml into `dir` and runs compare_arguments(pipelines)
+/// on it into dir/out.
+inline ScenarioComparison compare_on_shipped_scenario(const TempDir& dir,
+                                                      const std::string& scenario,
+                                                      const std::vector<std::string>& pipelines) {
+  ScenarioComparison c;
+  c.sim = simulate_shipped_scenario(scenario, dir.str());
+  c.out = dir.file("out");
+  c.exit_status = run_fusegraph(compare_arguments(pipelines, {c.sim.raw_path}, c.out));
+  return c;
+}
+
 /// The estimate file compare writes for a pipeline (config stem) and a recording (file stem).
 inline std::string estimate_path(const std::string& out, const std::string& pipeline,
                                  const std::string& recording) {

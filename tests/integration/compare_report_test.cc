@@ -64,15 +64,14 @@ class CompareReport : public ::testing::Test {
 };
 sim::testing::TempDir* CompareReport::dir_ = nullptr;
 
-TEST_F(CompareReport, RankingMatchesThePerRunRowsAndGroupsNeedTwoRuns) {
-  ASSERT_EQ(compare(kKf + " " + kHybrid + " --data " + data(), "two"), 0);
-  const Table csv = csv_table(slurp(dir_->file("two/results.csv")), 2);
-  const std::string md = slurp(dir_->file("two/results.md"));
+// The ranking computed a second time, from the per-run rows of results.csv.
+struct Ranking {
+  std::map<std::string, double> mean;  // incl RMSE over the recordings
+  std::map<std::string, int> wins;     // recordings where the pipeline is best
+  std::string first;
+};
 
-  // Second computation of the ranking from the per-run rows of results.csv.
-  const std::vector<std::string> pipelines = {"standard_kf", "hybrid_triad"};
-  std::map<std::string, double> mean;
-  std::map<std::string, int> wins;
+void rank_from_rows(const Table& csv, const std::vector<std::string>& pipelines, Ranking* r) {
   for (const std::string& rec : kRecordings) {
     double best = INFINITY;
     for (const auto& p : pipelines)
@@ -80,35 +79,41 @@ TEST_F(CompareReport, RankingMatchesThePerRunRowsAndGroupsNeedTwoRuns) {
     for (const auto& p : pipelines) {
       const double v = num(get(csv, p + "/" + rec, "incl RMSE"));
       ASSERT_TRUE(std::isfinite(v)) << p << " on " << rec;
-      mean[p] += v / static_cast<double>(kRecordings.size());
-      wins[p] += v == best ? 1 : 0;
+      r->mean[p] += v / static_cast<double>(kRecordings.size());
+      r->wins[p] += v == best ? 1 : 0;
     }
   }
-  const std::string first =
-      mean["standard_kf"] < mean["hybrid_triad"] ? "standard_kf" : "hybrid_triad";
+  r->first = r->mean["standard_kf"] < r->mean["hybrid_triad"] ? "standard_kf" : "hybrid_triad";
+}
+
+// results.md's ranking table against the second computation, and results.csv's mean rows.
+void expect_ranking_table(const std::string& md, const Table& csv, Ranking r) {
   // The ranking comes first.
   EXPECT_LT(md.find("## Ranking by incl RMSE"), md.find("## Runs")) << md;
   const MdTable ranking = md_table(md, "## Ranking");
   ASSERT_EQ(ranking.rows.size(), 2u) << md;
-  EXPECT_EQ(ranking.at(ranking.rows[0], "pipeline"), first);
+  EXPECT_EQ(ranking.at(ranking.rows[0], "pipeline"), r.first);
   for (std::size_t k = 0; k < ranking.rows.size(); ++k) {
     const auto& row = ranking.rows[k];
     const std::string p = ranking.at(row, "pipeline");
     EXPECT_EQ(ranking.at(row, "rank"), std::to_string(k + 1));
-    EXPECT_NEAR(num(ranking.at(row, "incl RMSE")), mean[p], 5.0001e-4) << p;
+    EXPECT_NEAR(num(ranking.at(row, "incl RMSE")), r.mean[p], 5.0001e-4) << p;
     const std::string delta = ranking.at(row, "Δ to best");
     if (k == 0) {
       EXPECT_EQ(delta, "best");
     } else {
-      EXPECT_NEAR(num(delta), mean[p] - mean[first], 5.0001e-4) << p;
+      EXPECT_NEAR(num(delta), r.mean[p] - r.mean[r.first], 5.0001e-4) << p;
       EXPECT_GT(num(delta), 0.0);
     }
-    EXPECT_EQ(ranking.at(row, "wins"), std::to_string(wins[p]) + " of 3") << p;
+    EXPECT_EQ(ranking.at(row, "wins"), std::to_string(r.wins[p]) + " of 3") << p;
     EXPECT_EQ(ranking.at(row, "recordings"), "3");
     // The mean row of results.csv is the same number.
-    EXPECT_NEAR(num(get(csv, p + "/mean", "incl RMSE")), mean[p], 1e-7 * mean[p]) << p;
+    EXPECT_NEAR(num(get(csv, p + "/mean", "incl RMSE")), r.mean[p], 1e-7 * r.mean[p]) << p;
   }
-  // Per recording: each pipeline's value and the best named.
+}
+
+// Per recording: each pipeline's value and the best named.
+void expect_per_recording_table(const std::string& md, const Table& csv) {
   const MdTable per = md_table(md, "## incl RMSE per recording");
   ASSERT_EQ(per.rows.size(), 3u) << md;
   for (const auto& row : per.rows) {
@@ -119,9 +124,12 @@ TEST_F(CompareReport, RankingMatchesThePerRunRowsAndGroupsNeedTwoRuns) {
     EXPECT_EQ(per.at(row, "best"), kf < hy ? "standard_kf" : "hybrid_triad") << rec;
     EXPECT_NEAR(num(per.at(row, "Δ 2nd")), std::abs(kf - hy), 5.0001e-4) << rec;
   }
+}
 
-  // Groups: "walk" (2 runs) is a mean row; "all" holds every recording, so the Markdown names
-  // it instead of repeating the mean; one-run groups appear nowhere.
+// Groups: "walk" (2 runs) is a mean row; "all" holds every recording, so the Markdown names it
+// instead of repeating the mean; one-run groups appear nowhere.
+void expect_group_means(const std::string& md, const Table& csv,
+                        const std::vector<std::string>& pipelines) {
   const MdTable means = md_table(md, "## Means per pipeline");
   std::vector<std::string> scopes;
   for (const auto& row : means.rows) scopes.push_back(means.at(row, "over"));
@@ -137,8 +145,12 @@ TEST_F(CompareReport, RankingMatchesThePerRunRowsAndGroupsNeedTwoRuns) {
       EXPECT_EQ(md.find("| " + p + " | " + single + " |"), std::string::npos) << md;
     }
   }
-  // Both pipelines are 6D: no heading or yaw columns in the Markdown (the CSV keeps them all).
+}
+
+// Both pipelines are 6D: no heading or yaw columns in the Markdown (the CSV keeps them all).
+void expect_no_heading_columns(const std::string& md, const Table& csv) {
   const MdTable runs = md_table(md, "## Runs");
+  const MdTable means = md_table(md, "## Means per pipeline");
   EXPECT_TRUE(runs.has("incl RMSE") && runs.has("roll RMSE") && runs.has("pitch max"));
   for (const char* m : kHeadingMetrics) {
     EXPECT_FALSE(runs.has(m)) << m;
@@ -146,8 +158,22 @@ TEST_F(CompareReport, RankingMatchesThePerRunRowsAndGroupsNeedTwoRuns) {
     EXPECT_FALSE(get(csv, "standard_kf/slow_walk", m).empty()) << m;
   }
   EXPECT_EQ(get(csv, "standard_kf/slow_walk", "sensors"), "6D");
+}
+
+TEST_F(CompareReport, RankingMatchesThePerRunRowsAndGroupsNeedTwoRuns) {
+  ASSERT_EQ(compare(kKf + " " + kHybrid + " --data " + data(), "two"), 0);
+  const Table csv = csv_table(slurp(dir_->file("two/results.csv")), 2);
+  const std::string md = slurp(dir_->file("two/results.md"));
+  const std::vector<std::string> pipelines = {"standard_kf", "hybrid_triad"};
+  Ranking ranking;
+  ASSERT_NO_FATAL_FAILURE(rank_from_rows(csv, pipelines, &ranking));
+  ASSERT_NO_FATAL_FAILURE(expect_ranking_table(md, csv, ranking));
+  ASSERT_NO_FATAL_FAILURE(expect_per_recording_table(md, csv));
+  expect_group_means(md, csv, pipelines);
+  expect_no_heading_columns(md, csv);
   // The end of stdout is the ranking table.
-  EXPECT_NE(slurp(dir_->file("two.stdout")).find("| 1 | " + first + " |"), std::string::npos);
+  EXPECT_NE(slurp(dir_->file("two.stdout")).find("| 1 | " + ranking.first + " |"),
+            std::string::npos);
 }
 
 TEST_F(CompareReport, YawColumnsOnlyWhenAskedForOrForAMagnetometerPipeline) {

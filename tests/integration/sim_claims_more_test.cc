@@ -25,66 +25,82 @@ double median(std::vector<double> v) {
   return v.empty() ? std::nan("") : v[v.size() / 2];
 }
 
+constexpr std::size_t kStartUp = 2000;  // 10 s of start-up at 200 Hz, left out of C2's figures
+
+double trace2(const Columns& c, const char* a, const char* b, std::size_t i) {
+  return c[a][i] + c[b][i];
+}
+
+// Mean NIS at the updates (γ_θ = 1) after the start-up whose true label is `quasi_static`.
+double mean_nis_at_updates(const Columns& c, const Columns& truth, bool quasi_static) {
+  eval::NisStatistics s;
+  for (std::size_t i = kStartUp; i < truth.rows(); ++i) {
+    if (c["gamma_theta"][i] > 0.5 && (truth["quasi_static"][i] > 0.5) == quasi_static) {
+      s.add(c["nis"][i]);
+    }
+  }
+  return s.mean();
+}
+
+// Every span without an update (γ_θ = 0, at least 0.1 s) against the sample before it: trace P_θ
+// at its end, and trace S at the first update after it.
+struct GapGrowth {
+  std::vector<double> p, s;
+};
+
+GapGrowth gap_growth(const Columns& c) {
+  const std::size_t n = c.rows();
+  GapGrowth g;
+  for (const auto& [b, e] :
+       runs_where(n, [&](std::size_t i) { return c["gamma_theta"][i] < 0.5; })) {
+    if (b < kStartUp || e >= n || e - b < 20) continue;
+    g.p.push_back(trace2(c, "P_theta.00", "P_theta.11", e - 1) /
+                  trace2(c, "P_theta.00", "P_theta.11", b - 1));
+    g.s.push_back(trace2(c, "S.00", "S.11", e) / trace2(c, "S.00", "S.11", b - 1));
+  }
+  return g;
+}
+
+// The relative spread (max − min) / min of trace(a, b) after the start-up.
+double relative_spread(const Columns& c, const char* a, const char* b) {
+  double lo = 1e300, hi = 0;
+  for (std::size_t i = kStartUp; i < c.rows(); ++i) {
+    lo = std::min(lo, trace2(c, a, b, i));
+    hi = std::max(hi, trace2(c, a, b, i));
+  }
+  return (hi - lo) / lo;
+}
+
 // ALGORITHM §8.2 C2: innovation covariance S = P_θ⁻ + R_θ and NIS, hybrid vs the standard KF (B2)
 // on the fast walk with impacts. Claimed: the hybrid's covariance grows while QRI = 0 (saw-tooth),
 // NIS ≈ 2 at its accepted samples; B2's S nearly constant, its NIS ≫ 2 during dynamics.
 TEST(SimClaimsMore, C2HybridCovarianceSawToothAndNisAgainstTheStandardKf) {
   testing::TempDir dir("c2");
-  const SimulationResult sim = testing::simulate_shipped_scenario("fast_walk_impacts", dir.str());
-  const std::string out = dir.file("out");
-  ASSERT_EQ(testing::run_fusegraph(
-                testing::compare_arguments({"hybrid", "standard_kf"}, {sim.raw_path}, out)),
-            0);
-  const std::string hybrid_file = estimate_path(out, "hybrid", "fast_walk_impacts");
-  const std::string kf_file = estimate_path(out, "standard_kf", "fast_walk_impacts");
-  const eval::TrialResult hybrid = eval::evaluate_trial(hybrid_file, sim.truth_path);
-  const eval::TrialResult kf = eval::evaluate_trial(kf_file, sim.truth_path);
+  const testing::ScenarioComparison run =
+      testing::compare_on_shipped_scenario(dir, "fast_walk_impacts", {"hybrid", "standard_kf"});
+  ASSERT_EQ(run.exit_status, 0);
+  const std::string hybrid_file = estimate_path(run.out, "hybrid", "fast_walk_impacts");
+  const std::string kf_file = estimate_path(run.out, "standard_kf", "fast_walk_impacts");
+  const eval::TrialResult hybrid = eval::evaluate_trial(hybrid_file, run.sim.truth_path);
+  const eval::TrialResult kf = eval::evaluate_trial(kf_file, run.sim.truth_path);
 
-  const Columns truth(sim.truth_path, {"quasi_static"});
+  const Columns truth(run.sim.truth_path, {"quasi_static"});
   const std::vector<std::string> cols = {"gamma_theta", "nis",  "P_theta.00",
                                          "P_theta.11",  "S.00", "S.11"};
   const Columns h(hybrid_file, cols), k(kf_file, cols);
   ASSERT_EQ(h.rows(), truth.rows());
   ASSERT_EQ(k.rows(), truth.rows());
-  const std::size_t n = truth.rows(), skip = 2000;  // 10 s of start-up
-  auto trace = [](const Columns& c, const char* a, const char* b, std::size_t i) {
-    return c[a][i] + c[b][i];
-  };
-  // NIS at the updates, split by the true label.
-  auto mean_nis = [&](const Columns& c, bool quasi_static) {
-    eval::NisStatistics s;
-    for (std::size_t i = skip; i < n; ++i) {
-      if (c["gamma_theta"][i] > 0.5 && (truth["quasi_static"][i] > 0.5) == quasi_static) {
-        s.add(c["nis"][i]);
-      }
-    }
-    return s.mean();
-  };
-  const double hybrid_nis_qs = mean_nis(h, true), hybrid_nis_dyn = mean_nis(h, false);
-  const double kf_nis_qs = mean_nis(k, true), kf_nis_dyn = mean_nis(k, false);
-
-  // Hybrid: every span without an update (γ_θ = 0, at least 0.1 s) against the sample before it:
-  // trace P_θ at its end, and trace S at the first update after it.
-  std::vector<double> p_growth, s_growth;
-  for (const auto& [b, e] :
-       runs_where(n, [&](std::size_t i) { return h["gamma_theta"][i] < 0.5; })) {
-    if (b < skip || e >= n || e - b < 20) continue;
-    p_growth.push_back(trace(h, "P_theta.00", "P_theta.11", e - 1) /
-                       trace(h, "P_theta.00", "P_theta.11", b - 1));
-    s_growth.push_back(trace(h, "S.00", "S.11", e) / trace(h, "S.00", "S.11", b - 1));
-  }
+  const double hybrid_nis_qs = mean_nis_at_updates(h, truth, true);
+  const double hybrid_nis_dyn = mean_nis_at_updates(h, truth, false);
+  const double kf_nis_qs = mean_nis_at_updates(k, truth, true);
+  const double kf_nis_dyn = mean_nis_at_updates(k, truth, false);
+  const GapGrowth growth = gap_growth(h);
+  const std::vector<double>& p_growth = growth.p;
+  const std::vector<double>& s_growth = growth.s;
   // B2: relative spread of trace P_θ and trace S after the start-up.
-  auto spread = [&](const Columns& c, const char* a, const char* b) {
-    double lo = 1e300, hi = 0;
-    for (std::size_t i = skip; i < n; ++i) {
-      lo = std::min(lo, trace(c, a, b, i));
-      hi = std::max(hi, trace(c, a, b, i));
-    }
-    return (hi - lo) / lo;
-  };
-  const double kf_p_spread = spread(k, "P_theta.00", "P_theta.11");
-  const double kf_s_spread = spread(k, "S.00", "S.11");
-  const double hybrid_s_spread = spread(h, "S.00", "S.11");
+  const double kf_p_spread = relative_spread(k, "P_theta.00", "P_theta.11");
+  const double kf_s_spread = relative_spread(k, "S.00", "S.11");
+  const double hybrid_s_spread = relative_spread(h, "S.00", "S.11");
   std::printf(
       "C2 mean NIS at updates: hybrid %.3f (true quasi-static %.3f, dynamic %.2f), standard KF "
       "%.2f (quasi-static %.3f, dynamic %.2f)\n",
@@ -124,11 +140,11 @@ TEST(SimClaimsMore, C2HybridCovarianceSawToothAndNisAgainstTheStandardKf) {
 // (configs/experiments/gated_no_drift, x̂_d ≡ 0) gives the uncompensated error.
 TEST(SimClaimsMore, C3DriftEstimateTracksTheTrueEulerRateDrift) {
   testing::TempDir dir("c3");
-  const SimulationResult sim = testing::simulate_shipped_scenario("thermal_ramp", dir.str());
-  const std::string out = dir.file("out");
-  ASSERT_EQ(testing::run_fusegraph(
-                testing::compare_arguments({"hybrid", "gated_no_drift"}, {sim.raw_path}, out)),
-            0);
+  const testing::ScenarioComparison run =
+      testing::compare_on_shipped_scenario(dir, "thermal_ramp", {"hybrid", "gated_no_drift"});
+  ASSERT_EQ(run.exit_status, 0);
+  const SimulationResult& sim = run.sim;
+  const std::string& out = run.out;
   const testing::TrueDrift truth = testing::true_drift(sim.truth_path);
   auto drift_rmse = [&](const std::string& pipeline) {
     const Columns c(estimate_path(out, pipeline, "thermal_ramp"), {"drift.0", "drift.1"});

@@ -108,14 +108,12 @@ TEST(SimClaimsSweep, C7ForgettingRecoversFromBiasJumpsAndCostsDriftAccuracyWitho
   ASSERT_EQ(testing::run_fusegraph(
                 testing::compare_arguments({"hybrid"}, recs, off, {"hybrid.forgetting=none"})),
             0);
-  const double incl_on =
-      inclination_rmse_deg(estimate_path(on, "hybrid", "bias_jumps"), jumps.truth_path);
-  const double incl_off =
-      inclination_rmse_deg(estimate_path(off, "hybrid", "bias_jumps"), jumps.truth_path);
-  const double after_on =
-      drift_error_after_jumps(estimate_path(on, "hybrid", "bias_jumps"), jumps.truth_path, 2, 10);
-  const double after_off =
-      drift_error_after_jumps(estimate_path(off, "hybrid", "bias_jumps"), jumps.truth_path, 2, 10);
+  const std::string jumps_on = estimate_path(on, "hybrid", "bias_jumps");
+  const std::string jumps_off = estimate_path(off, "hybrid", "bias_jumps");
+  const double incl_on = inclination_rmse_deg(jumps_on, jumps.truth_path);
+  const double incl_off = inclination_rmse_deg(jumps_off, jumps.truth_path);
+  const double after_on = drift_error_after_jumps(jumps_on, jumps.truth_path, 2, 10);
+  const double after_off = drift_error_after_jumps(jumps_off, jumps.truth_path, 2, 10);
   auto ramp_drift_rmse = [&](const std::string& out) {
     const Columns c(estimate_path(out, "hybrid", "thermal_ramp"), {"drift.0", "drift.1"});
     const testing::TrueDrift d = testing::true_drift(ramp.truth_path);
@@ -144,17 +142,17 @@ TEST(SimClaimsSweep, C7ForgettingRecoversFromBiasJumpsAndCostsDriftAccuracyWitho
 // is unbiased when quasi-static but corrupted by the dynamic acceleration.
 TEST(SimClaimsSweep, C8GyroOnlyDriftsAccelOnlyIsCorruptedByDynamicsFusedIsBest) {
   testing::TempDir dir("c8");
-  const SimulationResult sim = testing::simulate_shipped_scenario("slow_walk", dir.str());
-  const std::string out = dir.file("out");
-  ASSERT_EQ(testing::run_fusegraph(testing::compare_arguments({"gyro_only", "accel_only", "hybrid"},
-                                                              {sim.raw_path}, out)),
-            0);
-  const double b0 =
-      inclination_rmse_deg(estimate_path(out, "gyro_only", "slow_walk"), sim.truth_path);
-  const double b1 =
-      inclination_rmse_deg(estimate_path(out, "accel_only", "slow_walk"), sim.truth_path);
-  const double fused =
-      inclination_rmse_deg(estimate_path(out, "hybrid", "slow_walk"), sim.truth_path);
+  const testing::ScenarioComparison run =
+      testing::compare_on_shipped_scenario(dir, "slow_walk", {"gyro_only", "accel_only", "hybrid"});
+  ASSERT_EQ(run.exit_status, 0);
+  const SimulationResult& sim = run.sim;
+  const std::string& out = run.out;
+  const auto slow_walk_rmse_deg = [&](const std::string& pipeline) {
+    return inclination_rmse_deg(estimate_path(out, pipeline, "slow_walk"), sim.truth_path);
+  };
+  const double b0 = slow_walk_rmse_deg("gyro_only");
+  const double b1 = slow_walk_rmse_deg("accel_only");
+  const double fused = slow_walk_rmse_deg("hybrid");
   // Per-sample inclination errors (eval::broad_error) split by time and by the true label.
   const Columns truth(sim.truth_path, {"qw", "qx", "qy", "qz", "quasi_static"});
   auto split = [&](const std::string& pipeline) {
