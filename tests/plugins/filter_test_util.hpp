@@ -70,6 +70,11 @@ inline std::string imu_source_yaml(const std::string& file, const std::string& m
          more_outputs + "}}}\n";
 }
 
+/// The YAML line of the csv_sink `out` writing `inputs` ("state, covariance") to out.csv.
+inline std::string out_csv_sink_yaml(const std::string& inputs) {
+  return "  out: {type: csv_sink, params: {path: out.csv, inputs: [" + inputs + "]}}\n";
+}
+
 /// A fresh temporary folder per test, removed afterwards.
 class TempDirTest : public ::testing::Test {
  protected:

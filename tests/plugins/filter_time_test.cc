@@ -114,8 +114,8 @@ TEST_F(EkfTimeNode, LongGapReinitialisesTheTiltAtTheNextAccelerometerSample) {
   file("gap.csv", csv.str());
   const std::string yaml =
       "nodes:\n" + imu_source_yaml("gap.csv") +
-      "  ekf: {type: extended_kalman_filter, params: {max_gap_s: 0.5}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, covariance]}}\n"
+      "  ekf: {type: extended_kalman_filter, params: {max_gap_s: 0.5}}\n" +
+      out_csv_sink_yaml("euler, covariance") +
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, ekf.euler -> out.euler,\n"
       "  ekf.covariance -> out.covariance]\n";
   RunSummary summary;
@@ -186,8 +186,8 @@ TEST_F(KalmanTimeNode, ContinuousFormOnIrregularStampsMatchesPerStepDiscretisati
       "  src: {type: csv_source, params: {path: in.csv, outputs: {u: {type: 'vector<1>', "
       "columns: [u]}, y: {type: 'vector<1>', columns: [y1]}}}}\n"
       "  kf: {type: kalman_filter, params: {form: continuous, A: [[0, 1], [-4, -0.6]],\n"
-      "       B: [[0], [1]], C: [[1, 0]], Qc: [[0, 0], [0, 0.5]], R: [[0.04]], x0: [1, 0]}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
+      "       B: [[0], [1]], C: [[1, 0]], Qc: [[0, 0], [0, 0.5]], R: [[0.04]], x0: [1, 0]}}\n" +
+      out_csv_sink_yaml("state, covariance") +
       "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
       "              kf.covariance -> out.covariance]\n";
   RunSummary summary;
@@ -233,8 +233,8 @@ TEST_F(KalmanTimeNode, DiscreteQOfTheContinuousFormScalesWithDt) {
       "  src: {type: csv_source, params: {path: in.csv, outputs: {y: {type: 'vector<1>', "
       "columns: [y1]}}}}\n"
       "  kf: {type: kalman_filter, params: {form: continuous, A: [[0]], C: [[1]], Q: [[0.01]],\n"
-      "       R: [[1]], P0: [[2]]}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [covariance]}}\n"
+      "       R: [[1]], P0: [[2]]}}\n" +
+      out_csv_sink_yaml("covariance") +
       "connections: [src.y -> kf.y, kf.covariance -> out.covariance]\n";
   const Table out = run_to_table(yaml);
   SampleClock clock;

@@ -245,13 +245,9 @@ TEST_F(EkfNodeTest, GraphRunCountsNaNInputsAndNeverEmitsNaN) {
   for (const std::string model : {"orientation", "six_state"}) {
     SCOPED_TRACE(model);
     const std::string yaml =
-        "nodes:\n"
-        "  imu: {type: csv_source, params: {path: imu.csv, outputs: {gyro: {type: vector3, "
-        "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
-        "  ekf: {type: extended_kalman_filter, params: {model: " +
-        model +
-        "}}\n"
-        "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, quaternion, nis]}}\n"
+        "nodes:\n" + imu_source_yaml("imu.csv") +
+        "  ekf: {type: extended_kalman_filter, params: {model: " + model + "}}\n" +
+        out_csv_sink_yaml("euler, quaternion, nis") +
         "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, ekf.euler -> out.euler,\n"
         "  ekf.quaternion -> out.quaternion, ekf.nis -> out.nis]\n";
     RunSummary s;
@@ -348,8 +344,8 @@ TEST_F(EkfNodeTest, SixStateSwitchPortsGateTheRows) {
                       ", rate: {type: 'vector<2>', columns: [rx, ry]}, gt: {type: flag, "
                       "columns: [gt]}, gd: {type: flag, columns: [gd]}") +
       "  ekf: {type: extended_kalman_filter, params: {model: six_state, tilt_rate_input: true,\n"
-      "        switch_inputs: true}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, innovation, nis]}}\n"
+      "        switch_inputs: true}}\n" +
+      out_csv_sink_yaml("euler, innovation, nis") +
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, imu.rate -> ekf.tilt_rate,\n"
       "  imu.gt -> ekf.gamma_theta, imu.gd -> ekf.gamma_d, ekf.euler -> out.euler,\n"
       "  ekf.innovation -> out.innovation, ekf.nis -> out.nis]\n";

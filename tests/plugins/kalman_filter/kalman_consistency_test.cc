@@ -68,9 +68,7 @@ std::string filter_and_smoother_pipeline() {
          model +
          "}\n"
          "  ks: {type: kalman_smoother, params: " +
-         model +
-         "}\n"
-         "  out: {type: csv_sink, params: {path: out.csv, inputs: [xf, pf, xs, ps]}}\n"
+         model + "}\n" + out_csv_sink_yaml("xf, pf, xs, ps") +
          "connections: [src.y -> kf.y, src.y -> ks.y, kf.state -> out.xf, kf.covariance -> "
          "out.pf,\n"
          "              ks.state -> out.xs, ks.covariance -> out.ps]\n";

@@ -45,8 +45,9 @@ class KalmanFilterNodeTest : public TempDirTest {
            "columns: [u]}, y: {type: 'vector<2>', columns: [y1, y2]}}}}\n"
            "  kf:\n    type: kalman_filter\n    params:\n" +
            kf_params +
-           "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance, nis, "
-           "xp, pp, gain, ll]}}\n"
+           out_csv_sink_yaml(
+               "state, covariance, nis, "
+               "xp, pp, gain, ll") +
            "connections:\n"
            "  - src.u -> kf.u\n  - src.y -> kf.y\n"
            "  - kf.state -> out.state\n  - kf.covariance -> out.covariance\n"
@@ -199,8 +200,8 @@ TEST_F(KalmanFilterNodeTest, ContinuousFormIsDiscretisedExactly) {
       "columns: [u]}, y: {type: 'vector<1>', columns: [y1]}}}}\n"
       "  kf: {type: kalman_filter, params: {form: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]],\n"
       "       C: [[1, 0]], Qc: [[0, 0], [0, 2.0]], R: [[1.0]], x0: [0, 0],\n"
-      "       P0: [[1, 0], [0, 1]]}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
+      "       P0: [[1, 0], [0, 1]]}}\n" +
+      out_csv_sink_yaml("state, covariance") +
       "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
       "              kf.covariance -> out.covariance]\n";
   const Table out = run_to_table(yaml);

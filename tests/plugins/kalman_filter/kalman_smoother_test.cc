@@ -94,9 +94,8 @@ std::string building_pipeline(const std::string& type) {
          "  src: {type: csv_source, params: {path: in.csv, outputs: {z: {type: 'vector<1>', "
          "columns: [z]}}}}\n"
          "  f: {type: " +
-         type +
-         ", params: {Phi: [[1]], H: [[1]], Q: 0, R: 25, x0: [60], P0: 225}}\n"
-         "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
+         type + ", params: {Phi: [[1]], H: [[1]], Q: 0, R: 25, x0: [60], P0: 225}}\n" +
+         out_csv_sink_yaml("state, covariance") +
          "connections: [src.z -> f.y, f.state -> out.state, f.covariance -> out.covariance]\n";
 }
 
