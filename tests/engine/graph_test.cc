@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
 #include "fusegraph_test_support.hpp"
 #include "graph_test_nodes.hpp"
 
@@ -25,6 +29,16 @@ void expect_error(const std::string& yaml, int line, const std::string& fragment
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
   }
+}
+
+// YAML of `nodes` (one a line from line 2) and, after a "connections:" line, `connections` (one
+// a line; none: no connections key), so that an error's line is easy to count.
+std::string graph_yaml(std::initializer_list<std::string_view> nodes,
+                       std::initializer_list<std::string_view> connections = {}) {
+  std::string y = "nodes:\n";
+  for (const std::string_view node : nodes) y += "  " + std::string(node) + "\n";
+  if (connections.size() > 0) y += "connections:\n" + test_support::connection_lines(connections);
+  return y;
 }
 
 testing::Recorder& recorder(const Graph& g, const char* name) {
@@ -123,111 +137,63 @@ connections:
 }
 
 TEST(GraphErrors, DuplicateNodeName) {
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  a: {type: test_recorder}
-)",
-               3, "duplicate key");
+  expect_error(graph_yaml({"a: {type: test_ramp}", "a: {type: test_recorder}"}), 3,
+               "duplicate key");
 }
 
 TEST(GraphErrors, UnknownType) {
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  b: {type: no_such_type}
-)",
-               3, "unknown node type 'no_such_type'");
+  expect_error(graph_yaml({"a: {type: test_ramp}", "b: {type: no_such_type}"}), 3,
+               "unknown node type 'no_such_type'");
 }
 
 TEST(GraphErrors, UnknownPort) {
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  b: {type: test_recorder}
-connections:
-  - a.y -> b.in
-  - a.nope -> b.in
-)",
+  expect_error(graph_yaml({"a: {type: test_ramp}", "b: {type: test_recorder}"},
+                          {"a.y -> b.in", "a.nope -> b.in"}),
                6, "has no output 'nope'");
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  b: {type: test_recorder}
-connections:
-  - a.y -> b.inn
-)",
+  expect_error(graph_yaml({"a: {type: test_ramp}", "b: {type: test_recorder}"}, {"a.y -> b.inn"}),
                5, "has no input 'inn'");
 }
 
 TEST(GraphErrors, TypeAndDimensionMismatch) {
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  g: {type: gain, params: {type: scalar}}
-  r: {type: test_recorder}
-connections:
-  - a.v -> g.in
-  - g.out -> r.in
-)",
+  expect_error(graph_yaml({"a: {type: test_ramp}", "g: {type: gain, params: {type: scalar}}",
+                           "r: {type: test_recorder}"},
+                          {"a.v -> g.in", "g.out -> r.in"}),
                6, "type mismatch: a.v is vector3 (dimension 3)");
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  g: {type: gain, params: {type: euler}}
-  r: {type: test_recorder}
-connections:
-  - g.out -> r.in
-  - a.v -> g.in
-)",
+  expect_error(graph_yaml({"a: {type: test_ramp}", "g: {type: gain, params: {type: euler}}",
+                           "r: {type: test_recorder}"},
+                          {"g.out -> r.in", "a.v -> g.in"}),
                7, "takes euler");
 }
 
 TEST(GraphErrors, UnconnectedInput) {
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  g: {type: gain, params: {type: scalar}}
-  r: {type: test_recorder}
-connections:
-  - g.out -> r.in
-)",
+  expect_error(graph_yaml({"a: {type: test_ramp}", "g: {type: gain, params: {type: scalar}}",
+                           "r: {type: test_recorder}"},
+                          {"g.out -> r.in"}),
                3, "input 'in' (scalar (dimension 1)) is not connected");
 }
 
 TEST(GraphErrors, TwoWritersIntoOneInput) {
-  expect_error(R"(nodes:
-  a: {type: test_ramp}
-  r: {type: test_recorder}
-connections:
-  - a.y -> r.in
-  - a.v -> r.in
-)",
+  expect_error(graph_yaml({"a: {type: test_ramp}", "r: {type: test_recorder}"},
+                          {"a.y -> r.in", "a.v -> r.in"}),
                6, "two writers into r.in (the first at line 5)");
 }
 
 TEST(GraphErrors, Cycle) {
-  expect_error(R"(nodes:
-  src: {type: test_ramp}
-  a: {type: sum, params: {type: scalar}}
-  b: {type: gain, params: {type: scalar}}
-connections:
-  - src.y -> a.in0
-  - a.out -> b.in
-  - b.out -> a.in1
-)",
+  expect_error(graph_yaml({"src: {type: test_ramp}", "a: {type: sum, params: {type: scalar}}",
+                           "b: {type: gain, params: {type: scalar}}"},
+                          {"src.y -> a.in0", "a.out -> b.in", "b.out -> a.in1"}),
                8, "cycle a -> b -> a (insert a 'delay' node");
 }
 
 // Issue 13 item 10: the message named every node downstream of the cycle too. Only the cycle is
 // named, in its order, at the connection that closes it.
 TEST(GraphErrors, CycleNamesOnlyTheNodesOnIt) {
-  expect_error(R"(nodes:
-  src: {type: test_ramp}
-  a: {type: sum, params: {type: scalar}}
-  b: {type: gain, params: {type: scalar}}
-  c: {type: gain, params: {type: scalar}}
-  after: {type: gain, params: {type: scalar}}
-connections:
-  - src.y -> a.in0
-  - a.out -> b.in
-  - b.out -> c.in
-  - c.out -> after.in
-  - c.out -> a.in1
-)",
+  expect_error(graph_yaml({"src: {type: test_ramp}", "a: {type: sum, params: {type: scalar}}",
+                           "b: {type: gain, params: {type: scalar}}",
+                           "c: {type: gain, params: {type: scalar}}",
+                           "after: {type: gain, params: {type: scalar}}"},
+                          {"src.y -> a.in0", "a.out -> b.in", "b.out -> c.in", "c.out -> after.in",
+                           "c.out -> a.in1"}),
                12, "connections: cycle a -> b -> c -> a (");
 }
 

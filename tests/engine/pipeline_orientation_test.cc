@@ -25,19 +25,18 @@ using test_support::static_graph_options;
 const char* kEmbedNodes = R"(  monitor: {type: gravity_monitor}
   attitude: {type: attitude_filter}
 )";
-const char* kEmbedConnections = R"(connections:
-  - imu.accel -> monitor.accel
-  - imu.gyro -> monitor.gyro
-  - imu.gyro -> attitude.gyro
-  - imu.accel -> attitude.accel
-  - monitor.qri -> attitude.qri
-)";
+std::string embed_connections() {
+  return "connections:\n" +
+         test_support::connection_lines({"imu.accel -> monitor.accel", "imu.gyro -> monitor.gyro",
+                                         "imu.gyro -> attitude.gyro", "imu.accel -> attitude.accel",
+                                         "monitor.qri -> attitude.qri"});
+}
 
 std::string embed_yaml() {
   return std::string(
              "nodes:\n  imu: {type: input, params: {outputs: "
              "{gyro: {type: vector3}, accel: {type: vector3}}}}\n") +
-         kEmbedNodes + kEmbedConnections;
+         kEmbedNodes + embed_connections();
 }
 
 struct Sample {
@@ -104,13 +103,11 @@ TEST(PipelineOrientation, EqualsTheGraphDrivenByCsvSource) {
     }
   }
   const std::string file_yaml =
-      "nodes:\n  imu:\n    type: csv_source\n    params:\n      path: in.csv\n"
-      "      outputs:\n        gyro: {type: vector3, columns: [gx, gy, gz]}\n"
-      "        accel: {type: vector3, columns: [ax, ay, az]}\n" +
-      std::string(kEmbedNodes) +
+      "nodes:\n" + test_support::imu_csv_source_yaml("in.csv") + kEmbedNodes +
       "  out: {type: csv_sink, params: {path: out.csv, inputs: [quaternion, gyro_bias]}}\n" +
-      kEmbedConnections +
-      "  - attitude.quaternion -> out.quaternion\n  - attitude.gyro_bias -> out.gyro_bias\n";
+      embed_connections() +
+      test_support::connection_lines(
+          {"attitude.quaternion -> out.quaternion", "attitude.gyro_bias -> out.gyro_bias"});
   Graph g = Graph::from_yaml(file_yaml, "file.yaml", dir.root().string(), static_graph_options());
   g.run();
   const auto expected = read_csv(dir.path("out.csv"));
