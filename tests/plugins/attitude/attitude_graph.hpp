@@ -84,22 +84,10 @@ inline std::string pipeline_yaml(const std::string& source, const std::string& t
   return y;
 }
 
-inline const char* csv_source_yaml() {
-  return "  imu:\n"
-         "    type: csv_source\n"
-         "    params:\n"
-         "      path: LOG\n"
-         "      outputs:\n"
-         "        gyro:  {type: vector3, columns: [gx, gy, gz]}\n"
-         "        accel: {type: vector3, columns: [ax, ay, az]}\n";
-}
+/// The csv_source `imu` reading LOG (gyro and accel from gx..gz, ax..az).
+inline std::string csv_source_yaml() { return test_support::imu_csv_source_yaml("LOG"); }
 
-inline std::string replace_all(std::string s, const std::string& what, const std::string& with) {
-  for (std::size_t at = 0; (at = s.find(what, at)) != std::string::npos; at += with.size()) {
-    s.replace(at, what.size(), with);
-  }
-  return s;
-}
+using test_support::replace_all;
 
 /// Runs the pipeline; returns the sink's table and (optionally) the run summary.
 inline CsvTable run_pipeline(const test_support::TempDir& dir, const std::string& yaml,
