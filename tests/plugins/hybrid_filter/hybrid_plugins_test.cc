@@ -19,6 +19,7 @@
 #include "fusegraph/math/sample_clock.hpp"
 #include "fusegraph_test_support.hpp"
 #include "gravity_monitor.hpp"
+#include "hybrid_gait_input.hpp"
 #include "hybrid_orientation_estimator.hpp"
 #include "hybrid_plugins_fixture.hpp"
 #include "hybrid_sim.hpp"
@@ -72,11 +73,7 @@ class HandComposedPipeline {
     fo_.max_window = clock_.samples_for(0.5);  // N = 100 at 200 Hz
     fo_.period = clock_.median_dt();
     const auto w = foaw_estimate(ring_, stamps_, fo_);
-    hybrid::HybridInput in;
-    in.stamp = d.t;
-    in.gyro = d.gyro;
-    in.accel = d.accel;
-    in.qri = m.qri;
+    hybrid::HybridInput in = hybrid::gait_input(d, m.qri);
     in.gamma_f = m.gamma_f;
     in.window_given = true;
     in.window = w.window;
@@ -173,10 +170,7 @@ TEST_F(HybridPlugins, StandardModeAndNanCellsCounted) {
   hc.mode = hybrid::HybridMode::kStandard;
   hybrid::HybridOrientationEstimator est(hc);
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    hybrid::HybridInput in;
-    in.stamp = data[k].t;
-    in.gyro = data[k].gyro;
-    in.accel = data[k].accel;
+    hybrid::HybridInput in = hybrid::gait_input(data[k]);
     if (k % 50 == 5) in.accel(1) = std::numeric_limits<double>::quiet_NaN();
     const auto& o = est.step(in);
     ASSERT_EQ(rows[k][4], k % 50 == 5 ? 0.0 : 1.0) << "γ_θ ≡ 1 except on missing samples";

@@ -13,6 +13,7 @@
 #include "fusegraph/math/rotation.hpp"
 #include "fusegraph/math/sample_clock.hpp"
 #include "gravity_monitor.hpp"
+#include "hybrid_gait_input.hpp"
 #include "hybrid_orientation_estimator.hpp"
 #include "hybrid_sim.hpp"
 
@@ -48,16 +49,6 @@ HybridConfig hybrid_for(const GaitScenario& s, HybridMode mode) {
   c.min_window_s = 0.125;
   c.drift.q_d = s.drift_q;  // the scenario's ramp needs q_d at the top of §5.7's range
   return c;
-}
-
-// The estimator's input of a gait sample (stamp, gyro, accel); QRI as given.
-HybridInput gait_input(const GaitSample& d, bool qri = false) {
-  HybridInput in;
-  in.stamp = d.t;
-  in.gyro = d.gyro;
-  in.accel = d.accel;
-  in.qri = qri;
-  return in;
 }
 
 RunResult run(const std::vector<GaitSample>& data, const GaitScenario& s, const HybridConfig& hc,
