@@ -113,18 +113,15 @@ TEST_F(EkfTimeNode, LongGapReinitialisesTheTiltAtTheNextAccelerometerSample) {
   }
   file("gap.csv", csv.str());
   const std::string yaml =
-      "nodes:\n"
-      "  imu: {type: csv_source, params: {path: gap.csv, outputs: {gyro: {type: vector3, "
-      "columns: [gx, gy, gz]}, accel: {type: vector3, columns: [ax, ay, az]}}}}\n"
-      "  ekf: {type: extended_kalman_filter, params: {max_gap_s: 0.5}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [euler, covariance]}}\n"
+      "nodes:\n" + imu_source_yaml("gap.csv") +
+      "  ekf: {type: extended_kalman_filter, params: {max_gap_s: 0.5}}\n" +
+      out_csv_sink_yaml("euler, covariance") +
       "connections: [imu.gyro -> ekf.gyro, imu.accel -> ekf.accel, ekf.euler -> out.euler,\n"
       "  ekf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  const RunSummary summary = g.run();
+  RunSummary summary;
+  const Table out = run_to_table(yaml, &summary);
   EXPECT_EQ(report_count(summary, "ekf", "long stamp gaps"), 1);
   EXPECT_EQ(report_count(summary, "ekf", "tilt re-acquisitions"), 1);
-  const Table out = read_csv(path("out.csv"));
   ASSERT_EQ(out.rows(), 210u);
   EXPECT_NEAR(out.at("euler.pitch")[200], 0.5, 1e-9) << "re-initialised from the accelerometer";
   EXPECT_NEAR(out.at("covariance.00")[200], 0.035 * 0.035, 1e-12) << "initial roll variance";
@@ -189,15 +186,14 @@ TEST_F(KalmanTimeNode, ContinuousFormOnIrregularStampsMatchesPerStepDiscretisati
       "  src: {type: csv_source, params: {path: in.csv, outputs: {u: {type: 'vector<1>', "
       "columns: [u]}, y: {type: 'vector<1>', columns: [y1]}}}}\n"
       "  kf: {type: kalman_filter, params: {form: continuous, A: [[0, 1], [-4, -0.6]],\n"
-      "       B: [[0], [1]], C: [[1, 0]], Qc: [[0, 0], [0, 0.5]], R: [[0.04]], x0: [1, 0]}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [state, covariance]}}\n"
+      "       B: [[0], [1]], C: [[1, 0]], Qc: [[0, 0], [0, 0.5]], R: [[0.04]], x0: [1, 0]}}\n" +
+      out_csv_sink_yaml("state, covariance") +
       "connections: [src.u -> kf.u, src.y -> kf.y, kf.state -> out.state,\n"
       "              kf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  const RunSummary summary = g.run();
+  RunSummary summary;
+  const Table out = run_to_table(yaml, &summary);
   EXPECT_EQ(report_count(summary, "kf", "long stamp gaps"), 1);
   EXPECT_GT(report_count(summary, "kf", "stamp gaps"), 100);
-  const Table out = read_csv(path("out.csv"));
   ASSERT_EQ(out.rows(), t.size());
   Eigen::Vector2d x(1, 0);
   Eigen::Matrix2d p = Eigen::Matrix2d::Identity();
@@ -237,12 +233,10 @@ TEST_F(KalmanTimeNode, DiscreteQOfTheContinuousFormScalesWithDt) {
       "  src: {type: csv_source, params: {path: in.csv, outputs: {y: {type: 'vector<1>', "
       "columns: [y1]}}}}\n"
       "  kf: {type: kalman_filter, params: {form: continuous, A: [[0]], C: [[1]], Q: [[0.01]],\n"
-      "       R: [[1]], P0: [[2]]}}\n"
-      "  out: {type: csv_sink, params: {path: out.csv, inputs: [covariance]}}\n"
+      "       R: [[1]], P0: [[2]]}}\n" +
+      out_csv_sink_yaml("covariance") +
       "connections: [src.y -> kf.y, kf.covariance -> out.covariance]\n";
-  Graph g = build_graph(yaml, dir_.string());
-  g.run();
-  const Table out = read_csv(path("out.csv"));
+  const Table out = run_to_table(yaml);
   SampleClock clock;
   for (double s : t) clock.tick(s);  // the same median as the node's (same stamps)
   ASSERT_EQ(out.header.size(), 2u);  // t and the one covariance cell
